@@ -1,0 +1,184 @@
+"""Quantities derived from a run spec: time step, grain counts, κ0 <-> α, De, u_terminal, cost.
+
+One function per quantity, used by the model, by `liqsim validate` and by the stability
+checks (ARCHITECTURE.md habit 8).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from liqsim.config.schema import RunSpec, ShakeEvent
+from liqsim.grains.contact_theory import collision, damping_for_restitution
+from liqsim.grains.distribution import diameter_moment, diameter_range
+
+GRAVITY = 9.81
+# nominal porosity of a settled monolayer, used before a packing exists (PHYSICS.md §3)
+NOMINAL_PHI0 = 0.434
+# compaction-front width in mean diameters for the Deborah number (PHYSICS.md §4)
+FRONT_WIDTH_DIAMETERS = 20.0
+# grain-steps per second assumed for cost estimates (see docs/performance.md)
+ASSUMED_THROUGHPUT = 1.0e7
+
+
+def sphere_mass(diameter: float, density: float) -> float:
+    return density * math.pi * diameter**3 / 6.0
+
+
+def collision_time(m_min: float, kn: float) -> float:
+    """t_col = sqrt(m_min / k_n) (PHYSICS.md §2)."""
+    return math.sqrt(m_min / kn)
+
+
+def time_step(spec: RunSpec) -> float:
+    """Δt = dt_factor · t_col,min unless `time.dt` is given."""
+    if spec.time.dt is not None:
+        return spec.time.dt
+    dmin, _ = diameter_range(spec.grains.diameter)
+    return spec.time.dt_factor * collision_time(sphere_mass(dmin, spec.grains.density), spec.contact.kn)
+
+
+def contact_damping(spec: RunSpec) -> float:
+    """γ (s⁻¹, on m_eff): as given, or from `contact.restitution` for two mean grains."""
+    if spec.contact.damping is not None:
+        return spec.contact.damping
+    m = mean_grain_mass(spec)
+    return damping_for_restitution(spec.contact.kn, 0.5 * m, spec.contact.restitution)
+
+
+def mean_grain_mass(spec: RunSpec) -> float:
+    return spec.grains.density * math.pi * diameter_moment(spec.grains.diameter, 3) / 6.0
+
+
+def permeability_from_alpha(alpha: float, mean_radius: float, phi0: float) -> float:
+    """κ0 = α ⟨r⟩² φ0³/(1 − φ0)² (Kozeny-Carman, PHYSICS.md §3)."""
+    return alpha * mean_radius**2 * phi0**3 / (1.0 - phi0) ** 2
+
+
+def alpha_from_permeability(kappa0: float, mean_radius: float, phi0: float) -> float:
+    return kappa0 * (1.0 - phi0) ** 2 / (mean_radius**2 * phi0**3)
+
+
+def kappa0_alpha(spec: RunSpec, phi0: float) -> tuple[float, float]:
+    """(κ0, α) from whichever of `fluid.permeability` or `fluid.alpha` the spec gives.
+
+    With neither, α = 1/45 (spheres).
+    """
+    r_mean = 0.5 * spec.grains.diameter.mean
+    if spec.fluid.permeability is not None:
+        k0 = spec.fluid.permeability
+        return k0, alpha_from_permeability(k0, r_mean, phi0)
+    alpha = spec.fluid.alpha if spec.fluid.alpha is not None else 1.0 / 45.0
+    return permeability_from_alpha(alpha, r_mean, phi0), alpha
+
+
+def terminal_velocity(spec: RunSpec, kappa0: float, phi0: float) -> float:
+    """u_szC = (κ0/η)(1 − φ0)(ρ_s − ρ_f) g, magnitude (PHYSICS.md §4)."""
+    f = spec.fluid
+    return kappa0 / f.viscosity * (1 - phi0) * (spec.grains.density - f.density) * GRAVITY
+
+
+def first_frequency(spec: RunSpec) -> float | None:
+    for ev in spec.shaking:
+        if isinstance(ev, ShakeEvent) and ev.waveform != "record":
+            return ev.frequency
+    return None
+
+
+def deborah(spec: RunSpec, kappa0: float, phi0: float, height: float) -> float | None:
+    """De = h w β η φ0 / (T κ0), w = 20 mean diameters, T of the first shaking event."""
+    f = first_frequency(spec)
+    if f is None:
+        return None
+    w = FRONT_WIDTH_DIAMETERS * spec.grains.diameter.mean
+    fl = spec.fluid
+    return height * w * fl.compressibility * fl.viscosity * phi0 * f / kappa0
+
+
+def schedule_duration(spec: RunSpec) -> float:
+    """Longest simulated time of the schedule (`until` events count their `duration` if any)."""
+    total = 0.0
+    for ev in spec.shaking:
+        if isinstance(ev, ShakeEvent):
+            total += ev.duration or 0.0
+        else:
+            total += ev.rest
+    return total
+
+
+def estimated_grains(spec: RunSpec, phi0: float = NOMINAL_PHI0) -> int:
+    """Mobile grains needed for a layer of `layer.height` at porosity φ0 (monolayer)."""
+    d = spec.grains.diameter
+    v_mean = math.pi * diameter_moment(d, 3) / 6.0
+    solid = (1 - phi0) * spec.layer.width * spec.layer.height * d.mean
+    return max(1, int(round(solid / v_mean)))
+
+
+@dataclass
+class Derived:
+    """Numbers derived from a spec, printed by `liqsim validate` and stored in results."""
+
+    t_col: float
+    dt: float
+    damping: float
+    restitution: float
+    contact_duration: float
+    n_grains: int
+    phi0: float
+    kappa0: float
+    alpha: float
+    u_terminal: float
+    deborah: float | None
+    diffusivity: float
+    explicit_dt_limit: float
+    simulated_time: float
+    steps: int
+    grain_steps: float
+    est_wall_seconds: float
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def derive(spec: RunSpec, phi0: float | None = None, n_grains: int | None = None) -> Derived:
+    """All derived numbers of a spec; φ0 and N from a packing when known, else nominal."""
+    phi0 = NOMINAL_PHI0 if phi0 is None else phi0
+    dmin, _ = diameter_range(spec.grains.diameter)
+    m_min = sphere_mass(dmin, spec.grains.density)
+    t_col = collision_time(m_min, spec.contact.kn)
+    dt = time_step(spec)
+    gamma = contact_damping(spec)
+    m_mean = mean_grain_mass(spec)
+    try:
+        col = collision(spec.contact.kn, gamma, 0.5 * m_mean)
+        e, tc = col["restitution"], col["duration"]
+    except ValueError:
+        e, tc = 0.0, math.inf
+    n = estimated_grains(spec, phi0) if n_grains is None else n_grains
+    kappa0, alpha = kappa0_alpha(spec, phi0)
+    fl = spec.fluid
+    diffusivity = kappa0 / (fl.compressibility * fl.viscosity * phi0)
+    dx = fl.grid_spacing * spec.grains.diameter.mean
+    sim_time = schedule_duration(spec)
+    steps = int(math.ceil(sim_time / dt))
+    grain_steps = float(steps) * n
+    return Derived(
+        t_col=t_col,
+        dt=dt,
+        damping=gamma,
+        restitution=e,
+        contact_duration=tc,
+        n_grains=n,
+        phi0=phi0,
+        kappa0=kappa0,
+        alpha=alpha,
+        u_terminal=terminal_velocity(spec, kappa0, phi0),
+        deborah=deborah(spec, kappa0, phi0, spec.layer.height),
+        diffusivity=diffusivity,
+        explicit_dt_limit=0.5 * dx * dx / diffusivity,
+        simulated_time=sim_time,
+        steps=steps,
+        grain_steps=grain_steps,
+        est_wall_seconds=grain_steps / ASSUMED_THROUGHPUT,
+    )

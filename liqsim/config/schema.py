@@ -1,0 +1,199 @@
+"""Run-spec schema: one pydantic model per top-level section, defaults in SI units.
+
+Every key has a default except where marked required; unknown keys are rejected so that a
+typo (`contact.knn`) is an error, not a silently ignored setting. See docs/spec.md.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class Diameter(Section):
+    """Grain diameter distribution (m)."""
+
+    distribution: Literal["truncated_normal", "uniform", "constant"] = "truncated_normal"
+    mean: PositiveFloat = 0.01
+    std: NonNegFloat = 0.01
+    min: PositiveFloat = 0.008
+    max: PositiveFloat = 0.012
+
+    @model_validator(mode="after")
+    def _bounds(self) -> Diameter:
+        if self.distribution != "constant" and self.min > self.max:
+            raise ValueError(f"min ({self.min}) must not exceed max ({self.max})")
+        if self.distribution == "truncated_normal" and not (self.min <= self.mean <= self.max):
+            raise ValueError(
+                f"mean ({self.mean}) must lie within [min, max] = [{self.min}, {self.max}]"
+            )
+        return self
+
+
+class Grains(Section):
+    diameter: Diameter = Diameter()
+    density: PositiveFloat = 2640.0
+
+
+class Preparation(Section):
+    """Packing preparation: dry sedimentation, shaking at `gamma` (Γ = Aω²/g), relaxation."""
+
+    shake_time: NonNegFloat = 0.53
+    gamma: NonNegFloat = 0.042
+    frequency: PositiveFloat = 12.0
+    relax_time: NonNegFloat = 0.13
+    settle_time: PositiveFloat | None = None  # None: until kinetic energy is negligible
+    kinetic_energy_tol: PositiveFloat = 1e-6  # J per grain, "negligible"
+
+
+class Layer(Section):
+    width: PositiveFloat = 0.8
+    height: PositiveFloat = 0.28
+    packing: str | None = None
+    preparation: Preparation = Preparation()
+
+
+class Contact(Section):
+    """Linear spring-dashpot normal law, Cundall-Strack tangential spring with Coulomb cap.
+
+    `damping` is γ (s⁻¹) applied to the effective mass m_eff = m_i m_j/(m_i+m_j):
+    F_n = k_n δ − γ m_eff v_n. Give `restitution` instead to derive γ for mean grains.
+    """
+
+    kn: PositiveFloat = 1.0e8
+    kt: NonNegFloat = 2.64e8
+    damping: NonNegFloat | None = 2.16e5
+    restitution: Annotated[float, Field(gt=0, le=1)] | None = None
+    friction: NonNegFloat = 0.5
+
+    @model_validator(mode="before")
+    @classmethod
+    def _restitution_replaces_damping(cls, data):
+        if isinstance(data, dict) and data.get("restitution") is not None:
+            if data.get("damping") is not None:
+                raise ValueError("give either `damping` or `restitution`, not both")
+            data = {**data, "damping": None}
+        return data
+
+
+class Fluid(Section):
+    mode: Literal["dry", "hpp", "dpp"] = "hpp"
+    density: PositiveFloat = 1000.0
+    viscosity: PositiveFloat = 1.0e-3
+    compressibility: PositiveFloat = 4.5e-10
+    permeability: PositiveFloat | None = None
+    alpha: PositiveFloat | None = None
+    water_level: Literal["top"] | PositiveFloat = "top"
+    grid_spacing: PositiveFloat = 2.0
+    scheme: Literal["backward_euler", "crank_nicolson", "explicit", "quasi_static"] = (
+        "backward_euler"
+    )
+    linear_solver: str = "splu"
+    update_interval: Literal["auto"] | Annotated[int, Field(ge=1)] = "auto"
+    allow_unstable: bool = False
+
+    @model_validator(mode="after")
+    def _one_permeability(self) -> Fluid:
+        if self.permeability is not None and self.alpha is not None:
+            raise ValueError("give either `permeability` (kappa0) or `alpha`, not both")
+        return self
+
+
+class Until(Section):
+    front_height: Annotated[float, Field(gt=0, le=1)] | None = None
+
+
+class ShakeEvent(Section):
+    waveform: Literal["sine", "one_minus_cos", "record"]
+    amplitude: NonNegFloat = 0.0
+    frequency: PositiveFloat = 1.0
+    duration: PositiveFloat | None = None
+    until: Until | None = None
+    file: str | None = None
+    scale: FiniteFloat = 1.0
+
+    @model_validator(mode="after")
+    def _ends(self) -> ShakeEvent:
+        if self.waveform == "record":
+            if self.file is None:
+                raise ValueError("a `record` event needs `file` (CSV of time and motion)")
+        elif self.duration is None and self.until is None:
+            raise ValueError("a shaking event needs `duration` or `until`")
+        return self
+
+
+class RestEvent(Section):
+    rest: PositiveFloat
+
+
+class Time(Section):
+    dt_factor: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 0.1
+    dt: PositiveFloat | None = None
+
+
+class Output(Section):
+    path: str = "out.nc"
+    interval: PositiveFloat = 0.01
+    bin_height: PositiveFloat = 2.0
+    checkpoint_interval: PositiveFloat = 300.0
+    snapshot_interval: PositiveFloat | None = None
+
+
+class Front(Section):
+    """The drained compaction-front theory (`model: front`)."""
+
+    phi0: Annotated[float, Field(gt=0, lt=1)] = 0.40
+    delta_phi: Annotated[float, Field(gt=0, lt=1)] | None = 0.004
+    calibration: str | None = None
+    z0: NonNegFloat = 0.0
+    t_i: NonNegFloat = 0.0
+    grid_points: Annotated[int, Field(ge=2, le=100000)] = 200
+
+
+class RunSpec(Section):
+    name: str = "liqsim-run"
+    seed: Annotated[int, Field(ge=0)] = 1
+    model: Literal["dem", "front"] = "dem"
+    grains: Grains = Grains()
+    layer: Layer = Layer()
+    contact: Contact = Contact()
+    fluid: Fluid = Fluid()
+    shaking: list[ShakeEvent | RestEvent] = Field(
+        default_factory=lambda: [
+            ShakeEvent(waveform="sine", amplitude=4.31e-4, frequency=12.04, duration=1.0)
+        ]
+    )
+    time: Time = Time()
+    output: Output = Output()
+    front: Front = Front()
+
+    @field_validator("shaking")
+    @classmethod
+    def _nonempty(cls, v):
+        if len(v) == 0:
+            raise ValueError("the schedule needs at least one event")
+        return v
+
+    @model_validator(mode="after")
+    def _geometry(self) -> RunSpec:
+        d = self.grains.diameter
+        dmax = d.mean if d.distribution == "constant" else d.max
+        if self.model == "dem" and self.layer.width < 2 * dmax:
+            raise ValueError(
+                f"layer.width ({self.layer.width} m) must be at least two of the largest grain "
+                f"diameters ({2 * dmax} m)"
+            )
+        wl = self.fluid.water_level
+        if wl != "top" and not math.isfinite(wl):
+            raise ValueError("fluid.water_level must be `top` or a finite height")
+        return self

@@ -1,0 +1,1 @@
+"""Grains: state, size distribution, wall, DEM kernels, contact search, packing preparation."""

@@ -1,0 +1,1 @@
+"""Result files (NetCDF), checkpoints and packings (HDF5)."""
