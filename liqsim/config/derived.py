@@ -36,7 +36,9 @@ def time_step(spec: RunSpec) -> float:
     if spec.time.dt is not None:
         return spec.time.dt
     dmin, _ = diameter_range(spec.grains.diameter)
-    return spec.time.dt_factor * collision_time(sphere_mass(dmin, spec.grains.density), spec.contact.kn)
+    return spec.time.dt_factor * collision_time(
+        sphere_mass(dmin, spec.grains.density), spec.contact.kn
+    )
 
 
 def contact_damping(spec: RunSpec) -> float:

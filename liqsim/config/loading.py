@@ -48,11 +48,26 @@ def parse_override(item: str) -> tuple[str, Any]:
 
 
 def apply_override(data: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
-    """Set `key` (dotted path; list items by index) in a copy of `data`."""
+    """Set `key` (dotted path; list items by index) in a copy of `data`.
+
+    A section the spec leaves out is first filled with its defaults, so that
+    ``shaking.0.frequency=9.32`` also works on a spec that keeps the default schedule.
+    """
     out = copy.deepcopy(data)
     parts = key.split(".")
     node: Any = out
+    default: Any = _defaults_dump()
     for depth, part in enumerate(parts):
+        if isinstance(node, dict) and part not in node and depth < len(parts) - 1:
+            if isinstance(default, dict) and isinstance(default.get(part), dict | list):
+                node[part] = copy.deepcopy(default[part])
+        if isinstance(default, dict):
+            default = default.get(part)
+        elif isinstance(default, list) and part.lstrip("-").isdigit():
+            idx = int(part)
+            default = default[idx] if -len(default) <= idx < len(default) else None
+        else:
+            default = None
         last = depth == len(parts) - 1
         if isinstance(node, list):
             try:

@@ -53,7 +53,10 @@ class Preparation(Section):
     frequency: PositiveFloat = 12.0
     relax_time: NonNegFloat = 0.13
     settle_time: PositiveFloat | None = None  # None: until kinetic energy is negligible
-    kinetic_energy_tol: PositiveFloat = 1e-6  # J per grain, "negligible"
+    # "negligible" kinetic energy, as a fraction of N m_mean g d_mean (the energy of lifting
+    # every grain by one diameter)
+    kinetic_energy_tol: PositiveFloat = 1e-5
+    max_settle_time: PositiveFloat = 5.0  # s, a guard for sedimentation and relaxation
 
 
 class Layer(Section):

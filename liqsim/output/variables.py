@@ -27,7 +27,9 @@ VARIABLES = (
     # (time, z): horizontally averaged depth-time fields
     Variable("u_sx", ("time", "z"), "m s-1", "sub-layer mean horizontal grain velocity"),
     Variable("u_sz", ("time", "z"), "m s-1", "sub-layer mean vertical grain velocity"),
-    Variable("porosity", ("time", "z"), "1", "sub-layer porosity (3D, monolayer of one mean diameter)"),
+    Variable(
+        "porosity", ("time", "z"), "1", "sub-layer porosity (3D, monolayer of one mean diameter)"
+    ),
     Variable("pressure", ("time", "z"), "Pa", "dynamic pore pressure P' (sub-layer mean)"),
     Variable("pressure_gradient", ("time", "z"), "Pa m-1", "vertical gradient of P' (dP'/dz)"),
     Variable(
@@ -40,19 +42,33 @@ VARIABLES = (
         "normal_stress",
         ("time", "z"),
         "Pa",
-        "vertical contact (effective) stress across the plane at the sub-layer centre, compression positive",
+        "vertical contact stress across the plane at the sub-layer centre, compression > 0",
     ),
     Variable("grain_count", ("time", "z"), "1", "number of grain centres in the sub-layer", "i4"),
     # (z,)
-    Variable("sigma0", ("z",), "Pa", "initial effective static stress (1-phi0)(rho_s-rho_f) g (H-z)"),
+    Variable(
+        "sigma0", ("z",), "Pa", "initial effective static stress (1-phi0)(rho_s-rho_f) g (H-z)"
+    ),
     # (time,)
     Variable("wall_x", ("time",), "m", "bottom wall horizontal displacement"),
     Variable("wall_u", ("time",), "m s-1", "bottom wall horizontal velocity"),
-    Variable("mean_porosity", ("time",), "1", "porosity of the layer between the wall and the surface"),
+    Variable(
+        "mean_porosity", ("time",), "1", "porosity of the layer between the wall and the surface"
+    ),
     Variable("surface_height", ("time",), "m", "mean height of the granular free surface"),
     Variable("settlement", ("time",), "m", "surface_height(0) - surface_height(t)"),
-    Variable("kinetic_energy", ("time",), "J", "translational + rotational kinetic energy of mobile grains"),
-    Variable("max_overlap", ("time",), "1", "largest contact overlap / smaller radius since the previous sample"),
+    Variable(
+        "kinetic_energy",
+        ("time",),
+        "J",
+        "translational + rotational kinetic energy of mobile grains",
+    ),
+    Variable(
+        "max_overlap",
+        ("time",),
+        "1",
+        "largest contact overlap / smaller radius since the previous sample",
+    ),
 )
 
 # global attributes every result file carries (INTERFACES.md)

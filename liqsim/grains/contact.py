@@ -1,0 +1,38 @@
+"""The grain-grain contact law, pointwise: one function a reader can check against PHYSICS.md §2."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, mu, dt):
+    """Normal and tangential force magnitudes of one contact, and its new tangential history.
+
+    PHYSICS.md §2:
+      F_n = k_n δ − γ m_eff v_n, clamped to F_n ≥ 0 (no attraction); here `vn` is the approach
+      speed (−v_n, positive when the grains close in), so F_n = k_n δ + γ m_eff vn.
+      γ follows the m_eff convention (γ = 2.16e5 s⁻¹, k_n = 1e8 N/m, mean grains: the
+      unclamped restitution is ≈ 0.39; see liqsim.grains.contact_theory for the clamped one).
+      Cundall-Strack: ξ ← ξ + v_t Δt, F_t = −k_t ξ, capped at μ F_n; when sliding, ξ is
+      rescaled to the cap (|ξ| = μ F_n / k_t).
+
+    Parameters
+    ----------
+    delta : overlap r_i + r_j − d (> 0 in contact)
+    vn : approach speed of the contact points along n (from i towards j)
+    vt : tangential slip speed of i's contact point relative to j's, along t
+    xi : tangential spring elongation before this step
+    """
+    fn = kn * delta + gamma * m_eff * vn
+    if fn < 0.0:
+        fn = 0.0
+    xi_new = xi + vt * dt
+    ft = -kt * xi_new
+    cap = mu * fn
+    if math.fabs(ft) > cap:
+        ft = math.copysign(cap, ft)
+        xi_new = -ft / kt if kt > 0.0 else 0.0
+    return fn, ft, xi_new

@@ -1,0 +1,250 @@
+"""Packing preparation: place grains, sediment them dry, shake, relax; cache as HDF5."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import math
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from liqsim.config.derived import GRAVITY, estimated_grains, mean_grain_mass
+from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
+from liqsim.errors import LiqsimError
+from liqsim.grains.distribution import diameter_range, sample_diameters
+from liqsim.grains.state import GrainState
+from liqsim.grains.wall import make_wall
+from liqsim.output.packing_io import read_packing, write_packing
+
+log = logging.getLogger(__name__)
+
+# simulated seconds between kinetic-energy checks while settling
+CHECK_INTERVAL = 0.01
+# minimum simulated time for the elastic unloading when fluid is filled in (s)
+FILL_RELAX_TIME = 0.02
+
+
+def packing_key(spec: RunSpec) -> str:
+    """Hash of the spec sections a packing depends on (grains, layer, contact, time, seed)."""
+    layer = spec.layer.model_dump(mode="json")
+    layer.pop("packing")
+    parts = {
+        "grains": spec.grains.model_dump(mode="json"),
+        "layer": layer,
+        "contact": spec.contact.model_dump(mode="json"),
+        "time": spec.time.model_dump(mode="json"),
+        "seed": spec.seed,
+    }
+    blob = json.dumps(parts, sort_keys=True).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def cache_dir() -> Path:
+    """Folder of cached packings: $LIQSIM_CACHE, else ~/.cache/liqsim/packings."""
+    root = os.environ.get("LIQSIM_CACHE")
+    base = Path(root) if root else Path.home() / ".cache" / "liqsim"
+    return base / "packings"
+
+
+def initial_placement(spec: RunSpec, rng: np.random.Generator):
+    """Grains on a loose lattice above the wall, no two overlapping, small random velocities."""
+    width = spec.layer.width
+    dist = spec.grains.diameter
+    _, dmax = diameter_range(dist)
+    # over-fill (porosity 0.40 rather than the ~0.43 a settled layer reaches) and trim the
+    # settled layer to `layer.height` afterwards
+    n = estimated_grains(spec, phi0=0.40)
+    diam = sample_diameters(dist, n, rng)
+    spacing = 1.05 * dmax
+    n_col = max(1, int(width / spacing))
+    pitch = width / n_col
+    n_row = math.ceil(n / n_col)
+    col = np.arange(n) % n_col
+    row = np.arange(n) // n_col
+    slack = np.maximum(pitch - diam, 0.0)
+    x = (col + 0.5) * pitch + rng.uniform(-0.4, 0.4, n) * slack
+    z = dmax + row * spacing
+    return x, z, 0.5 * diam, n_row
+
+
+def settle(model, tol: float, min_time: float, max_time: float) -> float:
+    """Advance at rest until kinetic energy < tol (after min_time) or max_time; return time."""
+    steps = max(1, int(round(CHECK_INTERVAL / model.dt)))
+    t0 = model.t
+    while True:
+        model.advance(steps)
+        elapsed = model.t - t0
+        if not model.finite():
+            raise LiqsimError(
+                "Packing preparation became unstable (non-finite grain state): reduce "
+                f"`time.dt_factor` or `time.dt` (dt = {model.dt:.3g} s)."
+            )
+        if elapsed >= min_time and model.kinetic_energy() < tol:
+            return elapsed
+        if elapsed >= max_time:
+            log.warning(
+                "settling stopped after %.2f s with kinetic energy above tolerance", elapsed
+            )
+            return elapsed
+
+
+def prepare_packing(
+    spec: RunSpec, progress: Callable[[str], None] | None = None
+) -> tuple[GrainState, dict]:
+    """Build a settled, shaken and relaxed packing for `spec` (dry, PHYSICS.md §5).
+
+    Returns
+    -------
+    state : GrainState
+        Grains at rest on the wall; the wall displacement is folded into its grain positions
+        so that a run starts from X = 0.
+    info : dict
+        ``porosity``, ``surface_height``, ``n_grains``, ``kinetic_energy``, timings (s).
+    """
+    from liqsim.model import Model  # the model sits above grains/; imported lazily
+
+    say = progress or (lambda msg: None)
+    rng = np.random.default_rng(spec.seed)
+    width = spec.layer.width
+    wall_r, wall_x = make_wall(width, spec.grains.diameter, rng)
+    x, z, r, n_row = initial_placement(spec, rng)
+    state = GrainState.new(x, z, r, wall_x, wall_r, width, spec.grains.density)
+    n = state.n_mobile
+    v0 = 0.05 * math.sqrt(GRAVITY * spec.grains.diameter.mean)
+    state.vx[:n] = rng.normal(0.0, v0, n)
+    state.vz[:n] = rng.normal(0.0, v0, n)
+    model = Model(spec, state, mode="dry", water_level=0.0)
+    prep = spec.layer.preparation
+    tol = kinetic_energy_tolerance(spec, n)
+    top = float(z.max())
+    fall = math.sqrt(2.0 * top / GRAVITY)
+    say(f"sedimenting {n} grains (dt = {model.dt:.3g} s)")
+    t_sed = settle(model, tol, prep.settle_time or fall, max(prep.max_settle_time, fall))
+    state = trim_to_height(state, spec.layer.height)
+    n = state.n_mobile
+    if n == 0:
+        raise LiqsimError(
+            f"Invalid value for `layer.height`: {spec.layer.height} m holds no grain above the "
+            "wall; it must exceed the largest grain diameter."
+        )
+    model = Model(spec, state, mode="dry", water_level=0.0)
+    tol = kinetic_energy_tolerance(spec, n)
+    settle(model, tol, 0.0, prep.max_settle_time)
+    t_shake = 0.0
+    if prep.gamma > 0 and prep.shake_time > 0:
+        omega = 2 * math.pi * prep.frequency
+        amplitude = prep.gamma * GRAVITY / omega**2
+        say(f"shaking {prep.shake_time} s at Γ = {prep.gamma} (A = {amplitude:.3g} m)")
+        model.set_event(
+            ShakeEvent(waveform="sine", amplitude=amplitude, frequency=prep.frequency,
+                       duration=prep.shake_time)
+        )  # fmt: skip
+        steps = int(round(prep.shake_time / model.dt))
+        chunk = max(1, int(round(CHECK_INTERVAL / model.dt)))
+        done = 0
+        while done < steps:
+            k = min(chunk, steps - done)
+            model.advance(k)
+            done += k
+        t_shake = prep.shake_time
+    model.set_event(RestEvent(rest=1.0))
+    say("relaxing")
+    t_relax = settle(model, tol, prep.relax_time, max(prep.max_settle_time, prep.relax_time))
+    # start runs from X = 0: fold the wall's final displacement into its grains
+    state.wall_x0 = np.mod(state.wall_x0 + model.wall_x, width)
+    state.wall_ref -= model.wall_x
+    info = {
+        "n_grains": n,
+        "surface_height": model.surface_height(),
+        "kinetic_energy": model.kinetic_energy(),
+        "sediment_time": t_sed,
+        "shake_time": t_shake,
+        "relax_time": t_relax,
+        "steps": model.steps_done,
+    }
+    sample = model.sample(2.0 * spec.grains.diameter.mean, 1)
+    info["porosity"] = float(sample["mean_porosity"])
+    return state, info
+
+
+def kinetic_energy_tolerance(spec: RunSpec, n_grains: int) -> float:
+    """Kinetic energy counted as negligible (J): a fraction of N m_mean g d_mean."""
+    prep = spec.layer.preparation
+    return (
+        prep.kinetic_energy_tol
+        * n_grains
+        * mean_grain_mass(spec)
+        * GRAVITY
+        * spec.grains.diameter.mean
+    )
+
+
+def fill_fluid(model, spec: RunSpec) -> float:
+    """Let a dry packing relax under buoyancy after the fluid is filled in (PHYSICS.md §5 B).
+
+    The contacts of a dry packing carry the dry weight; with buoyancy they unload
+    elastically. Returns the simulated relaxation time (not part of the run's clock).
+    """
+    tol = kinetic_energy_tolerance(spec, model.state.n_mobile)
+    model.set_event(RestEvent(rest=1.0))
+    t0 = model.t
+    elapsed = settle(model, tol, FILL_RELAX_TIME, spec.layer.preparation.max_settle_time)
+    model.t = t0
+    model.steps_done = 0
+    return elapsed
+
+
+def trim_to_height(state: GrainState, height: float) -> GrainState:
+    """Remove the mobile grains that stick out above `height`; the rest keep their motion."""
+    n = state.n_mobile
+    # a grain stays if at least half its radius is below the target height, so the mean
+    # surface (column tops) lands near `height`
+    keep = np.nonzero(state.z[:n] + 0.5 * state.r[:n] <= height)[0]
+    wall = np.arange(n, state.n_total)
+    idx = np.concatenate([keep, wall])
+    new = GrainState.new(
+        state.x[keep], state.z[keep], state.r[keep], state.wall_x0, state.r[wall],
+        state.width, state.density,
+    )  # fmt: skip
+    for name in ("vx", "vz", "w"):
+        getattr(new, name)[:] = getattr(state, name)[idx]
+    new.x[len(keep) :] = state.x[wall]
+    return new
+
+
+def load_or_prepare(
+    spec: RunSpec, progress: Callable[[str], None] | None = None
+) -> tuple[GrainState, dict, Path]:
+    """The packing of `layer.packing`, else the cached one for this spec, else a new one."""
+    if spec.layer.packing:
+        path = Path(spec.layer.packing)
+        if not path.is_file():
+            raise LiqsimError(f"Invalid value for `layer.packing`: {str(path)!r} does not exist.")
+        state, info = read_packing(path)
+        check_compatible(spec, state, path)
+        return state, info, path
+    path = cache_dir() / f"packing-{packing_key(spec)}.h5"
+    if path.is_file():
+        state, info = read_packing(path)
+        return state, info, path
+    state, info = prepare_packing(spec, progress)
+    write_packing(path, state, info, spec)
+    return state, info, path
+
+
+def check_compatible(spec: RunSpec, state: GrainState, path: Path) -> None:
+    """A given packing must match the spec's width and grain density."""
+    if not math.isclose(state.width, spec.layer.width, rel_tol=1e-9):
+        raise LiqsimError(
+            f"Invalid value for `layer.packing`: {str(path)!r} is {state.width} m wide but "
+            f"`layer.width` is {spec.layer.width} m; prepare a packing for this width."
+        )
+    if not math.isclose(state.density, spec.grains.density, rel_tol=1e-9):
+        raise LiqsimError(
+            f"Invalid value for `layer.packing`: {str(path)!r} has grain density "
+            f"{state.density} but `grains.density` is {spec.grains.density}."
+        )

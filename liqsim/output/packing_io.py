@@ -1,0 +1,46 @@
+"""Packings as HDF5 files (h5py): the grain state, contact histories and preparation info."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from liqsim import __version__
+from liqsim.errors import LiqsimError
+from liqsim.grains.state import GrainState
+
+
+def write_packing(path: str | Path, state: GrainState, info: dict, spec=None) -> None:
+    """Write atomically (temporary file + rename), so readers never see a partial packing."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with h5py.File(tmp, "w") as f:
+        g = f.create_group("state")
+        for name, value in state.to_dict().items():
+            if isinstance(value, np.ndarray):
+                g.create_dataset(name, data=value)
+            else:
+                g.attrs[name] = value
+        f.attrs["info"] = json.dumps(info)
+        f.attrs["liqsim_version"] = __version__
+        if spec is not None:
+            f.attrs["spec"] = json.dumps(spec.model_dump(mode="json"))
+    os.replace(tmp, path)
+
+
+def read_packing(path: str | Path) -> tuple[GrainState, dict]:
+    """Read a packing written by `write_packing`."""
+    try:
+        with h5py.File(path, "r") as f:
+            g = f["state"]
+            d = {k: g[k][()] for k in g}
+            d.update({k: g.attrs[k] for k in g.attrs})
+            info = json.loads(f.attrs["info"])
+    except (OSError, KeyError) as exc:
+        raise LiqsimError(f"`{path}` is not a liqsim packing file: {exc}") from None
+    return GrainState.from_dict(d), info

@@ -1,0 +1,95 @@
+"""A tiny hpp run end to end through the CLI: the result file honours the contract."""
+
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from conftest import CHECK_RESULT, tiny_spec_dict
+from typer.testing import CliRunner
+
+from liqsim.cli import app
+
+
+def _contract_problems(path, partial=False):
+    spec = importlib.util.spec_from_file_location("check_result", CHECK_RESULT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.problems(str(path), partial=partial)
+
+
+@pytest.fixture(scope="module")
+def tiny_result(tmp_path_factory):
+    d = tmp_path_factory.mktemp("tiny")
+    cfg = d / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump(tiny_spec_dict()))
+    out = d / "tiny.nc"
+    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(out), "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert str(out) in res.output
+    return out
+
+
+def test_contract(tiny_result):
+    assert _contract_problems(tiny_result) == []
+
+
+def test_contract_script_passes(tiny_result):
+    proc = subprocess.run([sys.executable, str(CHECK_RESULT), str(tiny_result)],
+                          capture_output=True, text=True)  # fmt: skip
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert proc.stdout.strip() == "ok"
+
+
+def test_plausible_physics(tiny_result):
+    ds = xr.open_dataset(tiny_result)
+    assert ds.attrs["completed"] == 1
+    assert 0.38 < ds.attrs["phi0"] < 0.50
+    assert ds.max_overlap.max() < 0.01
+    assert ds.attrs["n_grains"] > 20
+    # hpp: pressure variables present and zero
+    assert float(np.abs(ds.pressure).max()) == 0.0
+    assert float(np.abs(ds.pressure_gradient).max()) == 0.0
+    # the resolved spec is stored and round-trips
+    cfg = yaml.safe_load(ds.attrs["config"])
+    assert cfg["contact"]["kn"] == 1.0e5 and cfg["fluid"]["mode"] == "hpp"
+    # the wall follows X = A (1 − cos ωt)
+    w = 2 * np.pi * 3.8
+    np.testing.assert_allclose(ds.wall_x, 4.31e-3 * (1 - np.cos(w * ds.time)), atol=1e-12)
+    # time strictly increasing, last sample at the end of the schedule
+    assert float(ds.time[-1]) == pytest.approx(0.5, abs=ds.attrs["dt"])
+
+
+def test_packing_is_cached_and_reused(tmp_path):
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump(tiny_spec_dict()))
+    runner = CliRunner()
+    outs = []
+    for k in range(2):
+        out = tmp_path / f"r{k}.nc"
+        res = runner.invoke(app, ["run", str(cfg), "-o", str(out), "--quiet"])
+        assert res.exit_code == 0, res.output
+        outs.append(xr.open_dataset(out))
+    assert outs[0].attrs["packing"] == outs[1].attrs["packing"]
+    # same spec, same seed, same packing: identical fields
+    np.testing.assert_array_equal(outs[0].u_sx.values, outs[1].u_sx.values)
+
+
+def test_prepare_command_writes_packing(tmp_path):
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump(tiny_spec_dict()))
+    pk = tmp_path / "pack.h5"
+    res = CliRunner().invoke(app, ["prepare", str(cfg), "-o", str(pk)])
+    assert res.exit_code == 0, res.output
+    assert pk.is_file() and "porosity" in res.output
+    # a run from the explicit packing
+    out = tmp_path / "from_pack.nc"
+    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(out), "--quiet",
+                                   "--set", f"layer.packing={pk}"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert xr.open_dataset(out).attrs["packing"] == str(pk)
