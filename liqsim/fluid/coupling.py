@@ -1,0 +1,322 @@
+"""Two-way grain–fluid coupling: the interface the DEM model calls (PHYSICS.md §2–§3, dpp)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from liqsim.fluid import transfer
+from liqsim.fluid.grid import FluidGrid
+from liqsim.fluid.permeability import kozeny_carman
+from liqsim.fluid.pressure import PressureSolver, pressure_gradient, solid_flux_source
+
+_STATE_FIELDS = (
+    "pressure",
+    "porosity",
+    "permeability",
+    "mean_square_radius",
+    "solid_velocity_x",
+    "solid_velocity_z",
+    "source",
+)
+
+
+class FluidCoupling:
+    """Pore pressure on a grid, fed by the grains and feeding seepage forces back.
+
+    Parameters
+    ----------
+    grid : FluidGrid
+        From `liqsim.fluid.grid.make_grid`.
+    compressibility : float
+        Fluid compressibility β (Pa⁻¹).
+    viscosity : float
+        Fluid viscosity η (Pa s).
+    alpha : float
+        Kozeny–Carman prefactor α (PHYSICS.md §3).
+    scheme : str
+        Time scheme (`liqsim.fluid.pressure.scheme_names()`); default ``backward_euler``.
+    linear_solver : str
+        Linear solver (`liqsim.fluid.solvers.solver_names()`); default ``splu``.
+    allow_unstable : bool
+        Let the explicit scheme exceed its stability bound.
+    r2_default : float, optional
+        r̄² (m²) for nodes without grains; by default the volume-weighted mean R² of all
+        grains in the water at each update.
+    porosity_min, porosity_max : float
+        Porosity clamps for full and empty nodes.
+
+    Attributes
+    ----------
+    pressure : numpy.ndarray
+        P' (Pa) at the nodes, shape ``grid.shape`` = (nz_nodes, nx); row 0 on the wall
+        line, the last row on the water level (always 0).
+    porosity, permeability, mean_square_radius, solid_velocity_x, solid_velocity_z, source
+        Nodal fields of the last update (``source`` is S_n = ∫∇·u_s dA, m² s⁻¹).
+    time : float
+        Simulated time advanced by `update` calls (s).
+    timings : dict
+        Accumulated wall seconds per phase (``transfer``, ``coefficients``, ``solve``,
+        ``gradient``, ``seepage``) and ``n_updates``, ``n_seepage``.
+    """
+
+    def __init__(
+        self,
+        grid: FluidGrid,
+        *,
+        compressibility: float,
+        viscosity: float,
+        alpha: float,
+        scheme: str = "backward_euler",
+        linear_solver: str = "splu",
+        allow_unstable: bool = False,
+        r2_default: float | None = None,
+        porosity_min: float = transfer.POROSITY_MIN,
+        porosity_max: float = transfer.POROSITY_MAX,
+    ):
+        if not 0.0 < porosity_min < porosity_max < 1.0:
+            raise ValueError("need 0 < porosity_min < porosity_max < 1")
+        if not alpha > 0:
+            raise ValueError(f"alpha must be positive, got {alpha!r}")
+        self.grid = grid
+        self.alpha = float(alpha)
+        self.r2_default = None if r2_default is None else float(r2_default)
+        self.porosity_min = float(porosity_min)
+        self.porosity_max = float(porosity_max)
+        self.solver = PressureSolver(
+            grid,
+            compressibility=compressibility,
+            viscosity=viscosity,
+            scheme=scheme,
+            linear_solver=linear_solver,
+            allow_unstable=allow_unstable,
+        )
+        shape = grid.shape
+        n_nodes = grid.nz_nodes * grid.nx
+        self._cv = grid.control_volume.ravel().copy()
+        self._sums = np.zeros((4, n_nodes))
+        self._nodal = np.zeros((4, n_nodes))  # porosity, ux, uz, r2
+        self.pressure = np.zeros(shape)
+        self.porosity = np.full(shape, self.porosity_max)
+        self.permeability = np.zeros(shape)
+        self.mean_square_radius = np.zeros(shape)
+        self.solid_velocity_x = np.zeros(shape)
+        self.solid_velocity_z = np.zeros(shape)
+        self.source = np.zeros(shape)
+        self.grad_x = np.zeros(shape)
+        self.grad_z = np.zeros(shape)
+        self.time = 0.0
+        self.timings: dict[str, float] = {
+            "transfer": 0.0,
+            "coefficients": 0.0,
+            "solve": 0.0,
+            "gradient": 0.0,
+            "seepage": 0.0,
+            "n_updates": 0,
+            "n_seepage": 0,
+        }
+
+    # grain -> grid -> pressure ---------------------------------------------------------
+    def update(
+        self,
+        interval: float,
+        x: np.ndarray,
+        z: np.ndarray,
+        r: np.ndarray,
+        disp_x: np.ndarray | None,
+        disp_z: np.ndarray | None,
+        vx: np.ndarray | None,
+        vz: np.ndarray | None,
+        n_mobile: int,
+    ) -> None:
+        """Transfer the grains to the grid and advance P' by ``interval``.
+
+        Parameters
+        ----------
+        interval : float
+            Time since the previous update (s), the fluid step.
+        x, z, r : numpy.ndarray
+            Grain centres and radii (m), length n_total; ``[n_mobile, n_total)`` are the
+            wall half-grains (centres on z = 0).
+        disp_x, disp_z : numpy.ndarray or None
+            Each grain's periodic-unwrapped displacement since the previous update (m); the
+            solid velocity is ``disp / interval``, the mean over the interval, so the
+            compaction source follows the grain motion over the coupling interval rather
+            than the instantaneous vibration. Wall grains: the wall's displacement, 0.
+        vx, vz : numpy.ndarray or None
+            Instantaneous grain velocities (m/s); used only where ``disp_x``/``disp_z`` is
+            None (e.g. the very first update).
+        n_mobile : int
+            Number of mobile grains.
+        """
+        g = self.grid
+        t0 = time.perf_counter()
+        ux = _velocity(disp_x, vx, interval, "x")
+        uz = _velocity(disp_z, vz, interval, "z")
+        sums = self._sums
+        transfer.grains_to_grid(
+            np.ascontiguousarray(x, dtype=np.float64),
+            np.ascontiguousarray(z, dtype=np.float64),
+            np.ascontiguousarray(r, dtype=np.float64),
+            ux,
+            uz,
+            int(n_mobile),
+            g.water_level,
+            g.dx,
+            g.dz,
+            g.nx,
+            g.nz_cells,
+            sums[0],
+            sums[1],
+            sums[2],
+            sums[3],
+        )
+        if self.r2_default is not None:
+            r2_fallback = self.r2_default
+        else:
+            total = float(np.sum(sums[0]))
+            if total <= 0.0:
+                raise ValueError("FluidCoupling.update: no grain lies below the water level")
+            r2_fallback = float(np.sum(sums[3])) / total
+        nodal = self._nodal
+        transfer.nodal_fields(
+            sums[0],
+            sums[1],
+            sums[2],
+            sums[3],
+            self._cv,
+            r2_fallback,
+            self.porosity_min,
+            self.porosity_max,
+            transfer.EMPTY_SOLID_FRACTION,
+            nodal[0],
+            nodal[1],
+            nodal[2],
+            nodal[3],
+        )
+        shape = g.shape
+        self.porosity = nodal[0].reshape(shape).copy()
+        self.solid_velocity_x = nodal[1].reshape(shape).copy()
+        self.solid_velocity_z = nodal[2].reshape(shape).copy()
+        self.mean_square_radius = nodal[3].reshape(shape).copy()
+        t1 = time.perf_counter()
+        self.permeability = kozeny_carman(self.porosity, self.mean_square_radius, self.alpha)
+        self.source = solid_flux_source(g, self.solid_velocity_x, self.solid_velocity_z)
+        self.solver.set_coefficients(self.porosity, self.permeability)
+        t2 = time.perf_counter()
+        self.pressure = self.solver.step(self.pressure, interval, self.source, 0.0)
+        t3 = time.perf_counter()
+        self.grad_x, self.grad_z = pressure_gradient(g, self.pressure)
+        t4 = time.perf_counter()
+        self.time += interval
+        tm = self.timings
+        tm["transfer"] += t1 - t0
+        tm["coefficients"] += t2 - t1
+        tm["solve"] += t3 - t2
+        tm["gradient"] += t4 - t3
+        tm["n_updates"] += 1
+
+    # grid -> grain ---------------------------------------------------------------------
+    def seepage_forces(
+        self,
+        x: np.ndarray,
+        z: np.ndarray,
+        r: np.ndarray,
+        n_mobile: int,
+        fx_out: np.ndarray,
+        fz_out: np.ndarray,
+    ) -> None:
+        """Fill ``fx_out``, ``fz_out`` with F = −V ∇P'/(1 − φ) per grain (N).
+
+        ∇P' and φ are those of the last update, interpolated bilinearly to the grain
+        centre. Entries of wall grains (index ≥ n_mobile) and of grains whose centre is
+        above the water level are set to zero. The arrays are overwritten, not added to.
+        """
+        g = self.grid
+        t0 = time.perf_counter()
+        transfer.seepage_force(
+            np.ascontiguousarray(x, dtype=np.float64),
+            np.ascontiguousarray(z, dtype=np.float64),
+            np.ascontiguousarray(r, dtype=np.float64),
+            int(n_mobile),
+            g.water_level,
+            g.dx,
+            g.dz,
+            g.nx,
+            g.nz_cells,
+            self.grad_x.ravel(),
+            self.grad_z.ravel(),
+            self.porosity.ravel(),
+            fx_out,
+            fz_out,
+        )
+        self.timings["seepage"] += time.perf_counter() - t0
+        self.timings["n_seepage"] += 1
+
+    # diagnostics -----------------------------------------------------------------------
+    def profiles(self, z_centres: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Horizontally averaged P' (Pa) and ∂P'/∂z (Pa/m) at the heights ``z_centres``.
+
+        Linear interpolation between node rows; zero above the water level (P' = 0 there).
+        """
+        zc = np.asarray(z_centres, dtype=np.float64)
+        zn = self.grid.z_nodes
+        p = np.interp(zc, zn, self.pressure.mean(axis=1))
+        dp = np.interp(zc, zn, self.grad_z.mean(axis=1))
+        above = zc > self.grid.water_level
+        p[above] = 0.0
+        dp[above] = 0.0
+        return p, dp
+
+    def stable_dt_explicit(self) -> float:
+        """Forward-Euler stability bound for the current coefficients (s)."""
+        return self.solver.stable_dt_explicit()
+
+    def balance(self) -> dict[str, float]:
+        """Fluid volume balance of the last update, m³/s over the slab thickness.
+
+        ``outflow`` (through the water level) = ``solid_source`` (∫∇·u_s dV, the rate at
+        which the skeleton loses volume, sign flipped) − ``storage_rate`` (∫βφ ∂P'/∂t dV),
+        exactly up to round-off.
+        """
+        t = self.grid.thickness
+        return {
+            "outflow": self.solver.outflow() * t,
+            "solid_source": -float(np.sum(self.solver.last_source)) * t,
+            "storage_rate": float(np.sum(self.solver.last_storage_change)) * t,
+        }
+
+    # checkpoints -----------------------------------------------------------------------
+    def state(self) -> dict[str, np.ndarray]:
+        """Arrays that restore this coupling exactly (for checkpoints)."""
+        out = {name: np.array(getattr(self, name), copy=True) for name in _STATE_FIELDS}
+        out["time"] = np.array(self.time)
+        out["startup_remaining"] = np.array(self.solver.scheme.startup_remaining)
+        return out
+
+    def load_state(self, state: dict[str, np.ndarray]) -> None:
+        """Restore from `state`; shapes must match this grid."""
+        shape = self.grid.shape
+        for name in _STATE_FIELDS:
+            value = np.array(state[name], dtype=np.float64, copy=True)
+            if value.shape != shape:
+                raise ValueError(f"load_state: `{name}` has shape {value.shape}, grid is {shape}")
+            setattr(self, name, value)
+        self.time = float(state["time"])
+        self.solver.scheme.startup_remaining = int(state["startup_remaining"])
+        if np.all(self.permeability > 0):
+            self.solver.set_coefficients(self.porosity, self.permeability)
+        self.grad_x, self.grad_z = pressure_gradient(self.grid, self.pressure)
+
+
+def _velocity(
+    disp: np.ndarray | None, velocity: np.ndarray | None, interval: float, axis: str
+) -> np.ndarray:
+    if not interval > 0:
+        raise ValueError(f"FluidCoupling.update: interval must be > 0, got {interval!r}")
+    if disp is not None:
+        return np.asarray(disp, dtype=np.float64) / interval
+    if velocity is not None:
+        return np.ascontiguousarray(velocity, dtype=np.float64)
+    raise ValueError(f"FluidCoupling.update: give disp_{axis} or v{axis}")

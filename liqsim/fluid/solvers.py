@@ -1,0 +1,345 @@
+"""Registry of linear solvers for the symmetric positive-definite pressure system.
+
+The pressure matrix is symmetric positive definite for every implicit scheme (see
+`liqsim.fluid.pressure`), so the solvers may rely on it. Entries are keyed by the name that
+``fluid.linear_solver`` takes; tests parametrize over `solver_names()`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numba import njit
+
+from liqsim.errors import SpecError
+
+
+class UnknownNameError(SpecError, ValueError):
+    """A registry was asked for a name it does not hold (also a `ValueError`)."""
+
+
+class LinearSolver:
+    """Solve ``A x = b`` for a CSR matrix whose sparsity pattern stays fixed between calls.
+
+    Attributes
+    ----------
+    n_factorizations : int
+        How many times a factorization (or preconditioner) was rebuilt.
+    n_solves : int
+        How many right-hand sides were solved.
+    """
+
+    name = "base"
+
+    def __init__(self) -> None:
+        self.n_factorizations = 0
+        self.n_solves = 0
+
+    def solve(
+        self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Return x with ``matrix @ x = rhs``; ``x0`` is a starting guess (iterative solvers)."""
+        raise NotImplementedError
+
+
+_SOLVERS: dict[str, type[LinearSolver]] = {}
+
+
+def register(name: str) -> Callable[[type[LinearSolver]], type[LinearSolver]]:
+    """Class decorator: register a `LinearSolver` subclass under ``name``."""
+
+    def decorate(cls: type[LinearSolver]) -> type[LinearSolver]:
+        if name in _SOLVERS:
+            raise ValueError(f"linear solver {name!r} registered twice")
+        cls.name = name
+        _SOLVERS[name] = cls
+        return cls
+
+    return decorate
+
+
+def solver_names() -> tuple[str, ...]:
+    """Names of the registered linear solvers, sorted."""
+    return tuple(sorted(_SOLVERS))
+
+
+def make_solver(name: str) -> LinearSolver:
+    """Instantiate the linear solver registered as ``name``.
+
+    Raises
+    ------
+    UnknownNameError
+        (a `ValueError`) if ``name`` is not registered; the message lists the allowed names.
+    """
+    try:
+        cls = _SOLVERS[name]
+    except (KeyError, TypeError):
+        raise UnknownNameError(
+            "fluid.linear_solver", name, "Allowed: " + ", ".join(solver_names()) + "."
+        ) from None
+    return cls()
+
+
+class _CachedFactorization(LinearSolver):
+    """Refactorize only when the matrix values changed since the last factorization."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._data: np.ndarray | None = None
+        self._indices: np.ndarray | None = None
+
+    def _stale(self, matrix: sp.csr_matrix) -> bool:
+        return (
+            self._data is None
+            or self._data.shape != matrix.data.shape
+            or not np.array_equal(self._indices, matrix.indices)
+            or not np.array_equal(self._data, matrix.data)
+        )
+
+    def _remember(self, matrix: sp.csr_matrix) -> None:
+        self._data = matrix.data.copy()
+        self._indices = matrix.indices.copy()
+        self.n_factorizations += 1
+
+
+def _symmetric_lu(matrix: sp.csr_matrix) -> spla.SuperLU:
+    """SuperLU factorization of an SPD matrix: minimum-degree ordering on A + Aᵀ and no
+    pivoting (an SPD matrix needs none), i.e. effectively L D Lᵀ; ~1.3× faster than the
+    default COLAMD with partial pivoting on these matrices."""
+    return spla.splu(
+        matrix.tocsc(),
+        permc_spec="MMD_AT_PLUS_A",
+        diag_pivot_thresh=0.0,
+        options={"SymmetricMode": True},
+    )
+
+
+@register("splu")
+class SuperLU(_CachedFactorization):
+    """Sparse direct LU (SuperLU via `scipy.sparse.linalg.splu`) in symmetric mode.
+
+    The factorization is rebuilt whenever the matrix values change (in the coupled model
+    that is every fluid update) and reused for identical matrices (constant-coefficient
+    verification runs).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._lu: spla.SuperLU | None = None
+
+    def solve(
+        self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
+    ) -> np.ndarray:
+        if self._stale(matrix):
+            self._lu = _symmetric_lu(matrix)
+            self._remember(matrix)
+        self.n_solves += 1
+        return self._lu.solve(rhs)
+
+
+@register("cg_lagged_lu")
+class LaggedLUCG(LinearSolver):
+    """Conjugate gradients preconditioned by the LU factorization of an earlier matrix.
+
+    In the coupled model the matrix changes a little at every fluid update (grains move a
+    small fraction of a cell per interval), so the factorization of a recent matrix is an
+    almost exact inverse: CG converges to ``rtol`` in a few iterations, each costing a
+    sparse product and two triangular solves instead of a new factorization. The
+    factorization is rebuilt when a solve needed more than ``refactor_iterations``
+    iterations (for the next solve), or at once, solving directly, when CG has not
+    converged in ``maxiter``. Converges to a relative residual ``rtol`` (1e-12).
+    """
+
+    rtol = 1.0e-12
+    maxiter = 30
+    refactor_iterations = 6
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._lu: spla.SuperLU | None = None
+        self._indices: np.ndarray | None = None
+        self._refactor = True
+        self.last_iterations = 0
+
+    def _factor(self, matrix: sp.csr_matrix) -> spla.SuperLU:
+        self._lu = _symmetric_lu(matrix)
+        self._indices = matrix.indices.copy()
+        self._refactor = False
+        self.n_factorizations += 1
+        return self._lu
+
+    def solve(
+        self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
+    ) -> np.ndarray:
+        self.n_solves += 1
+        lu = self._lu
+        if (
+            lu is None
+            or self._refactor
+            or self._indices is None
+            or not np.array_equal(self._indices, matrix.indices)
+        ):
+            lu = self._factor(matrix)
+        b_norm = float(np.linalg.norm(rhs))
+        self.last_iterations = 0
+        if b_norm == 0.0:
+            return np.zeros_like(rhs)
+        x = np.zeros_like(rhs) if x0 is None else np.array(x0, dtype=np.float64)
+        res = rhs - matrix @ x
+        target = self.rtol * b_norm
+        if np.linalg.norm(res) <= target:
+            return x
+        z = lu.solve(res)
+        p = z.copy()
+        rz = float(res @ z)
+        for it in range(1, self.maxiter + 1):
+            ap = matrix @ p
+            alpha = rz / float(p @ ap)
+            x += alpha * p
+            res -= alpha * ap
+            if np.linalg.norm(res) <= target:
+                self.last_iterations = it
+                self._refactor = it > self.refactor_iterations
+                return x
+            z = lu.solve(res)
+            rz_new = float(res @ z)
+            p = z + (rz_new / rz) * p
+            rz = rz_new
+        self.last_iterations = self.maxiter
+        return self._factor(matrix).solve(rhs)  # not converging: factorize this matrix
+
+
+@njit(cache=True)
+def band_cholesky(band):
+    """In-place Cholesky A = L Lᵀ of an SPD band matrix (row-wise Crout).
+
+    ``band[i, d] = A[i, i − d]`` for d = 0 … u on entry (entries with i − d < 0 unused),
+    ``L[i, i − d]`` on exit. Cost n u²/2 multiply–adds. Returns False if A is not
+    positive definite.
+    """
+    n, w = band.shape
+    u = w - 1
+    for i in range(n):
+        k0 = max(0, i - u)
+        for j in range(k0, i):
+            s = band[i, i - j]
+            lo = max(k0, j - u)
+            for k in range(lo, j):
+                s -= band[i, i - k] * band[j, j - k]
+            band[i, i - j] = s / band[j, 0]
+        s = band[i, 0]
+        for k in range(k0, i):
+            s -= band[i, i - k] * band[i, i - k]
+        if not s > 0.0:
+            return False
+        band[i, 0] = np.sqrt(s)
+    return True
+
+
+@njit(cache=True)
+def band_cholesky_solve(band, rhs):
+    """Solve L Lᵀ x = rhs with the factor from `band_cholesky`."""
+    n, w = band.shape
+    u = w - 1
+    y = rhs.copy()
+    for i in range(n):  # L y = b
+        s = y[i]
+        for k in range(max(0, i - u), i):
+            s -= band[i, i - k] * y[k]
+        y[i] = s / band[i, 0]
+    for i in range(n - 1, -1, -1):  # Lᵀ x = y
+        s = y[i]
+        for k in range(i + 1, min(n, i + u + 1)):
+            s -= band[k, k - i] * y[k]
+        y[i] = s / band[i, 0]
+    return y
+
+
+@register("cholesky_banded")
+class BandedCholesky(_CachedFactorization):
+    """Band Cholesky (a numba kernel; no BLAS threads, whose spin-waiting made LAPACK's
+    ``pbtrf`` up to 100× slower on a loaded machine for these small bands).
+
+    With unknowns numbered row by row (x fastest) the periodic five-point matrix has
+    half-bandwidth ``u = nx`` (the z-neighbour; the periodic wrap at nx − 1 lies inside it),
+    so a factorization costs n nx²/2 multiply–adds and a solve 2 n nx.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._factor: np.ndarray | None = None
+        self._map: tuple[np.ndarray, np.ndarray, np.ndarray, int] | None = None
+
+    @staticmethod
+    def _band_map(matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
+        cols = matrix.indices
+        lower = cols <= rows
+        u = int(np.max(rows[lower] - cols[lower]))
+        return np.flatnonzero(lower), rows[lower], rows[lower] - cols[lower], u
+
+    def solve(
+        self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
+    ) -> np.ndarray:
+        if self._stale(matrix):
+            if (
+                self._map is None
+                or self._indices is None
+                or not np.array_equal(self._indices, matrix.indices)
+            ):
+                self._map = self._band_map(matrix)
+            sel, band_row, band_off, u = self._map
+            band = np.zeros((matrix.shape[0], u + 1))
+            band[band_row, band_off] = matrix.data[sel]
+            if not band_cholesky(band):
+                raise np.linalg.LinAlgError("cholesky_banded: matrix is not positive definite")
+            self._factor = band
+            self._remember(matrix)
+        self.n_solves += 1
+        return band_cholesky_solve(self._factor, np.ascontiguousarray(rhs, dtype=np.float64))
+
+
+@register("cg")
+class JacobiCG(LinearSolver):
+    """Conjugate gradients with a Jacobi (diagonal) preconditioner, warm-started from x0.
+
+    Converges to a relative residual of ``rtol`` (default 1e-12); raises `RuntimeError`
+    if it does not within ``maxiter`` iterations.
+    """
+
+    rtol = 1.0e-12
+    maxiter = 20_000
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.last_iterations = 0
+
+    def solve(
+        self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
+    ) -> np.ndarray:
+        inv_diag = 1.0 / matrix.diagonal()
+        precond = spla.LinearOperator(matrix.shape, matvec=lambda v: inv_diag * v, dtype=float)
+        count = [0]
+
+        def _count(_xk: np.ndarray) -> None:
+            count[0] += 1
+
+        self.n_factorizations += 1
+        x, info = spla.cg(
+            matrix,
+            rhs,
+            x0=x0,
+            rtol=self.rtol,
+            atol=0.0,
+            maxiter=self.maxiter,
+            M=precond,
+            callback=_count,
+        )
+        self.last_iterations = count[0]
+        if info != 0:
+            raise RuntimeError(f"cg did not converge (info={info}, {count[0]} iterations)")
+        self.n_solves += 1
+        return x

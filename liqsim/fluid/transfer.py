@@ -1,0 +1,289 @@
+"""Grain ↔ grid transfer kernels with bilinear weights (PHYSICS.md §2 seepage term, §3).
+
+Kernels are plain array functions (``@njit(cache=True)``, float64). Grain arrays have length
+``n_total``: indices ``[0, n_mobile)`` are mobile grains, ``[n_mobile, n_total)`` the glued
+half-grains of the bottom wall, whose centres lie on the wall line z = 0. Nodal arrays are
+flat, row-major over ``(nz_nodes, nx)`` (index ``j * nx + i``), exactly as `FluidGrid`
+lays them out.
+
+The same bilinear weight ``w_i(node) = (1 − |x_i − x_node|/dx)(1 − |z_i − z_node|/dz)``
+(x periodic) is used grain → grid and grid → grain, so the momentum exchange is consistent.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from liqsim.fluid.grid import FluidGrid
+
+# porosity clamps (PHYSICS.md §3 "guard empty and full cells"); see docs/fluid.md
+POROSITY_MAX = 0.99
+POROSITY_MIN = 0.05
+# a node whose solid volume is below this fraction of its control volume has no grains
+# for the purpose of r̄² and u_s (they fall back to the default / zero)
+EMPTY_SOLID_FRACTION = 1.0e-12
+
+
+@njit(cache=True)
+def _cell(x, z, inv_dx, inv_dz, nx, nz_cells):
+    """Lower-left node (i0, j0) and fractional offsets (fx, fz) of a point.
+
+    x wraps periodically; z is clamped to [0, nz_cells·dz]. Branch-light on purpose (it runs
+    once per grain per call): the wrap is done in cell units, t = x/dx mod nx.
+    """
+    t = x * inv_dx
+    t -= nx * np.floor(t * (1.0 / nx))  # in [0, nx]; == nx only by rounding (x ≡ 0)
+    i0 = int(t)
+    fx = t - i0
+    i0 = 0 if i0 >= nx else i0
+    s = min(max(z * inv_dz, 0.0), float(nz_cells))
+    j0 = min(int(s), nz_cells - 1)
+    fz = s - j0
+    return i0, j0, fx, fz
+
+
+@njit(cache=True)
+def grains_to_grid(
+    x: np.ndarray,
+    z: np.ndarray,
+    r: np.ndarray,
+    ux: np.ndarray,
+    uz: np.ndarray,
+    n_mobile: int,
+    water_level: float,
+    dx: float,
+    dz: float,
+    nx: int,
+    nz_cells: int,
+    solid: np.ndarray,
+    mom_x: np.ndarray,
+    mom_z: np.ndarray,
+    r2_sum: np.ndarray,
+) -> None:
+    """Scatter grain volume, volume × velocity and volume × R² to the nodes (PHYSICS.md §3).
+
+    Accumulates, for every node n (flat arrays of length ``(nz_cells + 1) * nx``, zeroed here):
+    ``solid[n] = Σ w V``, ``mom_x[n] = Σ w V u_x``, ``mom_z[n] = Σ w V u_z`` and
+    ``r2_sum[n] = Σ w V R²``. Mobile grains count their sphere volume ``V = 4/3 π R³``.
+    A wall half-grain (index ≥ n_mobile) counts only the upper half of its sphere,
+    ``V = 2/3 π R³``: the lower half lies below the wall line, outside the fluid domain.
+    Its centre is on z = 0, so all of that half-volume goes to the bottom row, whose control
+    volume is correspondingly the half-cell [0, dz/2] (see `FluidGrid.control_volume`).
+    Grains whose centre is above the water level are outside the fluid and are skipped.
+
+    Parameters
+    ----------
+    x, z, r, ux, uz : numpy.ndarray
+        Grain centres (m; x any real, wrapped), radii (m), velocities (m/s); length n_total.
+    n_mobile : int
+        Grains ``[0, n_mobile)`` are mobile, the rest wall half-grains.
+    water_level, dx, dz : float
+        Grid geometry (m), as in `FluidGrid`.
+    nx, nz_cells : int
+        Grid size, as in `FluidGrid`.
+    solid, mom_x, mom_z, r2_sum : numpy.ndarray
+        Outputs, flat nodal arrays (m³, m⁴ s⁻¹, m⁴ s⁻¹, m⁵).
+    """
+    solid[:] = 0.0
+    mom_x[:] = 0.0
+    mom_z[:] = 0.0
+    r2_sum[:] = 0.0
+    inv_dx = 1.0 / dx
+    inv_dz = 1.0 / dz
+    n_total = x.shape[0]
+    for k in range(n_total):
+        zk = z[k]
+        if zk > water_level:
+            continue
+        rk = r[k]
+        # whole sphere for a mobile grain, upper half-sphere for a wall grain
+        vol = (4.0 / 3.0 * math.pi if k < n_mobile else 2.0 / 3.0 * math.pi) * (rk * rk * rk)
+        i0, j0, fx, fz = _cell(x[k], zk, inv_dx, inv_dz, nx, nz_cells)
+        i1 = 0 if i0 + 1 == nx else i0 + 1
+        n00 = j0 * nx + i0
+        n01 = j0 * nx + i1
+        n10 = (j0 + 1) * nx + i0
+        n11 = (j0 + 1) * nx + i1
+        w00 = (1.0 - fx) * (1.0 - fz) * vol
+        w01 = fx * (1.0 - fz) * vol
+        w10 = (1.0 - fx) * fz * vol
+        w11 = fx * fz * vol
+        solid[n00] += w00
+        solid[n01] += w01
+        solid[n10] += w10
+        solid[n11] += w11
+        mom_x[n00] += w00 * ux[k]
+        mom_x[n01] += w01 * ux[k]
+        mom_x[n10] += w10 * ux[k]
+        mom_x[n11] += w11 * ux[k]
+        mom_z[n00] += w00 * uz[k]
+        mom_z[n01] += w01 * uz[k]
+        mom_z[n10] += w10 * uz[k]
+        mom_z[n11] += w11 * uz[k]
+        r2 = rk * rk
+        r2_sum[n00] += w00 * r2
+        r2_sum[n01] += w01 * r2
+        r2_sum[n10] += w10 * r2
+        r2_sum[n11] += w11 * r2
+
+
+@njit(cache=True)
+def nodal_fields(
+    solid: np.ndarray,
+    mom_x: np.ndarray,
+    mom_z: np.ndarray,
+    r2_sum: np.ndarray,
+    control_volume: np.ndarray,
+    r2_default: float,
+    phi_min: float,
+    phi_max: float,
+    empty_fraction: float,
+    porosity: np.ndarray,
+    ux: np.ndarray,
+    uz: np.ndarray,
+    r2: np.ndarray,
+) -> None:
+    """Nodal porosity, solid velocity and r̄² from the scattered sums (PHYSICS.md §3).
+
+    ``φ = 1 − Σ w V / V_cv`` clamped to ``[phi_min, phi_max]``;
+    ``u_s = Σ w V u / Σ w V`` and ``r̄² = Σ w V R² / Σ w V`` where the node holds solid,
+    else ``u_s = 0`` (an empty node's velocity does not matter: its clamped porosity gives it
+    a permeability ~10⁴ times that of the packing) and ``r̄² = r2_default``.
+
+    Parameters
+    ----------
+    solid, mom_x, mom_z, r2_sum : numpy.ndarray
+        Flat nodal sums from `grains_to_grid`.
+    control_volume : numpy.ndarray
+        Flat nodal control volumes (m³), `FluidGrid.control_volume`.
+    r2_default : float
+        r̄² (m²) for nodes without solid.
+    phi_min, phi_max : float
+        Porosity clamps.
+    empty_fraction : float
+        A node with ``solid ≤ empty_fraction × control_volume`` counts as empty.
+    porosity, ux, uz, r2 : numpy.ndarray
+        Outputs, flat nodal arrays.
+    """
+    for n in range(solid.shape[0]):
+        phi = 1.0 - solid[n] / control_volume[n]
+        if phi > phi_max:
+            phi = phi_max
+        elif phi < phi_min:
+            phi = phi_min
+        porosity[n] = phi
+        if solid[n] > empty_fraction * control_volume[n]:
+            ux[n] = mom_x[n] / solid[n]
+            uz[n] = mom_z[n] / solid[n]
+            r2[n] = r2_sum[n] / solid[n]
+        else:
+            ux[n] = 0.0
+            uz[n] = 0.0
+            r2[n] = r2_default
+
+
+@njit(cache=True)
+def seepage_force(
+    x: np.ndarray,
+    z: np.ndarray,
+    r: np.ndarray,
+    n_mobile: int,
+    water_level: float,
+    dx: float,
+    dz: float,
+    nx: int,
+    nz_cells: int,
+    grad_x: np.ndarray,
+    grad_z: np.ndarray,
+    porosity: np.ndarray,
+    fx_out: np.ndarray,
+    fz_out: np.ndarray,
+) -> None:
+    """Seepage force F = −V ∇P' / (1 − φ) on each mobile grain (PHYSICS.md §2, last term).
+
+    ``∇P'`` and ``φ`` are interpolated bilinearly from the nodal fields ``grad_x``,
+    ``grad_z`` and ``porosity`` (flat, row-major) to the grain centre, with the weights of
+    `grains_to_grid`. Entries ``[n_mobile, len(fx_out))`` (wall grains) and grains whose
+    centre is above the water level get zero. The outputs are overwritten, not added to.
+
+    Parameters
+    ----------
+    x, z, r : numpy.ndarray
+        Grain centres and radii (m).
+    n_mobile : int
+        Number of mobile grains (the first n_mobile entries).
+    water_level, dx, dz : float
+        Grid geometry (m).
+    nx, nz_cells : int
+        Grid size.
+    grad_x, grad_z, porosity : numpy.ndarray
+        Flat nodal ∂P'/∂x, ∂P'/∂z (Pa/m) and clamped porosity.
+    fx_out, fz_out : numpy.ndarray
+        Outputs (N), length ≥ n_mobile.
+    """
+    inv_dx = 1.0 / dx
+    inv_dz = 1.0 / dz
+    fx_out[n_mobile:] = 0.0
+    fz_out[n_mobile:] = 0.0
+    for k in range(n_mobile):
+        zk = z[k]
+        i0, j0, fx, fz = _cell(x[k], zk, inv_dx, inv_dz, nx, nz_cells)
+        i1 = 0 if i0 + 1 == nx else i0 + 1
+        n00 = j0 * nx + i0
+        n01 = j0 * nx + i1
+        n10 = (j0 + 1) * nx + i0
+        n11 = (j0 + 1) * nx + i1
+        w00 = (1.0 - fx) * (1.0 - fz)
+        w01 = fx * (1.0 - fz)
+        w10 = (1.0 - fx) * fz
+        w11 = fx * fz
+        gx = w00 * grad_x[n00] + w01 * grad_x[n01] + w10 * grad_x[n10] + w11 * grad_x[n11]
+        gz = w00 * grad_z[n00] + w01 * grad_z[n01] + w10 * grad_z[n10] + w11 * grad_z[n11]
+        phi = w00 * porosity[n00] + w01 * porosity[n01] + w10 * porosity[n10] + w11 * porosity[n11]
+        rk = r[k]
+        factor = -((4.0 / 3.0 * math.pi) * (rk * rk * rk)) / (1.0 - phi)
+        factor = 0.0 if zk > water_level else factor  # dry grain: no seepage force
+        fx_out[k] = factor * gx
+        fz_out[k] = factor * gz
+
+
+def interpolate_nodal(
+    grid: FluidGrid, field: np.ndarray, x: np.ndarray, z: np.ndarray
+) -> np.ndarray:
+    """Bilinear interpolation of a nodal field to points (x, z), the kernels' weights.
+
+    A NumPy helper for tests and diagnostics.
+
+    Parameters
+    ----------
+    grid : FluidGrid
+    field : numpy.ndarray
+        Nodal values, shape ``grid.shape`` (or flat).
+    x, z : numpy.ndarray
+        Points (m); x is wrapped periodically, z clamped to [0, water_level].
+
+    Returns
+    -------
+    numpy.ndarray
+        Interpolated values at the points.
+    """
+    nx, nzc = grid.nx, grid.nz_cells
+    f = np.asarray(field, dtype=np.float64).reshape(-1)
+    t = np.asarray(x, dtype=np.float64) / grid.dx
+    t = t - nx * np.floor(t / nx)
+    i0 = t.astype(np.int64)
+    fx = t - i0
+    i0[i0 >= nx] = 0
+    i1 = (i0 + 1) % nx
+    s = np.clip(np.asarray(z, dtype=np.float64) / grid.dz, 0.0, nzc)
+    j0 = np.minimum(s.astype(np.int64), nzc - 1)
+    fz = s - j0
+    return (
+        (1 - fx) * (1 - fz) * f[j0 * nx + i0]
+        + fx * (1 - fz) * f[j0 * nx + i1]
+        + (1 - fx) * fz * f[(j0 + 1) * nx + i0]
+        + fx * fz * f[(j0 + 1) * nx + i1]
+    )

@@ -1,0 +1,96 @@
+"""Linear-solver and scheme registries: lookup errors, accuracy, factorization reuse."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from liqsim.errors import LiqsimError
+from liqsim.fluid import (
+    PressureSolver,
+    make_grid,
+    make_scheme,
+    make_solver,
+    scheme_names,
+    solver_names,
+)
+from liqsim.fluid.pressure import MatrixPattern, face_transmissibilities
+
+
+def test_registries_hold_the_documented_names() -> None:
+    assert set(solver_names()) >= {"splu", "cg", "cholesky_banded"}
+    assert scheme_names() == ("backward_euler", "crank_nicolson", "explicit", "quasi_static")
+
+
+@pytest.mark.parametrize(
+    ("factory", "key"), [(make_solver, "fluid.linear_solver"), (make_scheme, "fluid.scheme")]
+)
+def test_unknown_name_is_a_value_error_listing_the_names(factory, key) -> None:
+    with pytest.raises(ValueError) as info:
+        factory("umfpack-please")
+    msg = str(info.value)
+    assert key in msg and "umfpack-please" in msg
+    names = solver_names() if factory is make_solver else scheme_names()
+    assert all(name in msg for name in names)
+    assert isinstance(info.value, LiqsimError)  # the CLI prints it without a traceback
+
+
+def test_pressure_solver_rejects_unknown_names() -> None:
+    g = make_grid(0.2, 0.1, 0.02, 0.01)
+    with pytest.raises(ValueError, match="splu"):
+        PressureSolver(g, compressibility=1e-9, viscosity=1e-3, linear_solver="nope")
+
+
+def random_system(seed: int = 0, kappa_factor: np.ndarray | float = 1.0):
+    """A BE matrix with strongly varying coefficients (κ over 4 decades), and a rhs."""
+    g = make_grid(0.4, 0.3, 0.02, 0.01)
+    rng = np.random.default_rng(seed)
+    kappa = 10 ** rng.uniform(-12, -8, g.shape) * kappa_factor
+    tx, tz = face_transmissibilities(g, kappa, 1e-3)
+    storage = (4.5e-10 * rng.uniform(0.3, 0.99, g.shape) * g.node_area)[:-1].ravel()
+    a = MatrixPattern(g).matrix(storage / 1e-4, 1.0, tx, tz)
+    return a, rng.standard_normal(a.shape[0])
+
+
+@pytest.mark.parametrize("name", solver_names())
+def test_each_solver_solves_a_variable_coefficient_system(name: str) -> None:
+    a, b = random_system()
+    assert abs(a - a.T).max() == 0.0  # the assembled matrix is exactly symmetric
+    x = make_solver(name).solve(a, b, np.zeros_like(b))
+    assert np.linalg.norm(a @ x - b) <= 1e-10 * np.linalg.norm(b)
+
+
+@pytest.mark.parametrize("name", ["splu", "cholesky_banded"])
+def test_direct_solvers_refactorize_only_when_values_change(name: str) -> None:
+    a, b = random_system()
+    s = make_solver(name)
+    s.solve(a, b)
+    s.solve(a, 2 * b)
+    assert s.n_factorizations == 1 and s.n_solves == 2
+    a.data *= 1.5
+    x = s.solve(a, b)
+    assert s.n_factorizations == 2
+    assert np.linalg.norm(a @ x - b) <= 1e-10 * np.linalg.norm(b)
+
+
+def test_lagged_lu_cg_reuses_an_old_factorization_and_refactors_when_it_stops_helping() -> None:
+    """Coefficients changed by ~1e-3: no new factorization, ≤ 6 iterations, residual 1e-10.
+    Changed by a factor 30 over half the grid: still solved to 1e-10 and the factorization
+    is rebuilt (now or before the next solve)."""
+    s = make_solver("cg_lagged_lu")
+    a, b = random_system()
+    s.solve(a, b)
+    assert s.n_factorizations == 1
+    rng = np.random.default_rng(1)
+    shape = (16, 20)
+    a2, _ = random_system(kappa_factor=1 + 1e-3 * rng.standard_normal(shape))
+    x = s.solve(a2, b, np.zeros_like(b))
+    assert s.n_factorizations == 1 and 1 <= s.last_iterations <= 6
+    assert np.linalg.norm(a2 @ x - b) <= 1e-10 * np.linalg.norm(b)
+    factor = np.ones(shape)
+    factor[:8] = 30.0
+    a3, _ = random_system(kappa_factor=factor)
+    x = s.solve(a3, b)
+    assert np.linalg.norm(a3 @ x - b) <= 1e-10 * np.linalg.norm(b)
+    s.solve(a3, b)
+    assert s.n_factorizations == 2 and s.last_iterations <= 1
