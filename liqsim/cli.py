@@ -140,6 +140,62 @@ def validate(
         typer.echo(f"warning: {w}", err=True)
 
 
+@app.command()
+@user_errors
+def analyze(
+    result: Annotated[Path, typer.Argument(help="Result file (NetCDF).")],
+    json_path: Annotated[
+        Path | None, typer.Option("--json", help="Write the summary here.")
+    ] = None,
+    plots: Annotated[Path | None, typer.Option("--plots", help="Folder for PNG figures.")] = None,
+):
+    """Find the compaction front and liquefaction indicators; compare with the drained theory."""
+    from liqsim.analysis import analyze_file
+
+    summary = analyze_file(result, json_path=json_path, plots_dir=plots)
+    keys = ("classification", "liquefied", "front_velocity", "front_velocity_theory", "t_i",
+            "t_f", "t_e", "phi0", "phi_c", "delta_phi", "settlement", "u_terminal",
+            "settling_velocity", "max_pressure_ratio", "deborah")  # fmt: skip
+    for k in keys:
+        if k in summary:
+            v = summary[k]
+            shown = f"{v:.4g}" if isinstance(v, float) else v
+            typer.echo(f"  {k:<24} {shown}")
+    if json_path:
+        typer.echo(f"summary written to {json_path}")
+
+
+@app.command()
+@user_errors
+def bench(
+    scene: Annotated[str, typer.Option("--scene", help="scene_a, scene_b or tiny.")] = "scene_a",
+    mode: Annotated[str, typer.Option("--mode", help="dry, hpp or dpp.")] = "hpp",
+    steps: Annotated[int, typer.Option("--steps", min=1, help="Timed steps.")] = 20000,
+    json_path: Annotated[Path | None, typer.Option("--json", help="Write results here.")] = None,
+    scaling: Annotated[
+        bool, typer.Option("--scaling", help="Sweep N from 1e3 to 1e5 grains (wider layers).")
+    ] = False,
+):
+    """Measure grain-steps per second on a settled packing (see docs/performance.md)."""
+    import json
+
+    from liqsim.bench import bench as run_bench
+    from liqsim.bench import scaling_study
+
+    if mode not in ("dry", "hpp", "dpp"):
+        raise LiqsimError(f"Invalid value for `--mode`: {mode!r}. Allowed: dry, hpp, dpp.")
+    results = scaling_study(mode, steps) if scaling else [run_bench(scene, mode, steps)]
+    out = [r.as_dict() for r in results]
+    for r in out:
+        typer.echo(
+            f"{r['scene']:<10} {r['mode']:<4} N={r['n_grains']:<7} threads={r['threads']} "
+            f"{r['grain_steps_per_second']:.3g} grain-steps/s, "
+            f"fluid {100 * r['fluid_fraction']:.1f}%"
+        )
+    if json_path:
+        json_path.write_text(json.dumps(out[0] if len(out) == 1 else out, indent=2))
+
+
 def entry() -> None:  # pragma: no cover - console entry for `python -m liqsim`
     app()
 

@@ -3,20 +3,40 @@
 from __future__ import annotations
 
 import math
+import time as wallclock
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
-from liqsim.config.derived import GRAVITY, contact_damping, time_step
+from liqsim.config.derived import GRAVITY, contact_damping, kappa0_alpha, time_step
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.grains.diagnostics import contact_stress_planes, layer_scalars, sublayer_fields
-from liqsim.grains.kernels import advance, compute_forces
+from liqsim.grains.kernels import advance, forces_once
 from liqsim.grains.neighbors import build_neighbor_list
 from liqsim.grains.state import GrainState
 from liqsim.grains.wall import REST, WAVEFORM_CODES, wall_motion
 
 # Verlet-list skin in mean grain diameters (see docs/performance.md for the choice)
 SKIN_DIAMETERS = 0.1
+# `fluid.update_interval: auto` couples every AUTO_COUPLING_FRACTION of the grain drag
+# relaxation time τ = κ0 ρ_s (1 − φ0)/η (PHYSICS.md §4); docs/coupling.md has the measurement
+AUTO_COUPLING_FRACTION = 0.5
+MAX_AUTO_INTERVAL = 2000
+
+
+def drag_relaxation_time(spec: RunSpec, kappa0: float, phi0: float) -> float:
+    """τ = κ0 ρ_s (1 − φ0)/η: how fast a grain reaches its settling speed (PHYSICS.md §4)."""
+    return kappa0 * spec.grains.density * (1.0 - phi0) / spec.fluid.viscosity
+
+
+def coupling_interval(spec: RunSpec, dt: float, kappa0: float, phi0: float) -> int:
+    """DEM steps between pressure updates: as given, or `auto` (a fraction of τ)."""
+    k = spec.fluid.update_interval
+    if k != "auto":
+        return int(k)
+    tau = drag_relaxation_time(spec, kappa0, phi0)
+    return int(min(MAX_AUTO_INTERVAL, max(1, math.floor(AUTO_COUPLING_FRACTION * tau / dt))))
 
 
 @dataclass
@@ -76,6 +96,8 @@ class Model:
         self.max_overlap = 0.0
         self.n_rebuilds = 0
         self.steps_done = 0
+        self.fluid_seconds = 0.0
+        self._since_update = 0
         n = state.n_total
         self.ext_fx = np.zeros(n)
         self.ext_fz = np.zeros(n)
@@ -87,7 +109,37 @@ class Model:
         self._rebuild()
         self._fn = np.zeros(state.nbr.shape[0])
         self._ft = np.zeros(state.nbr.shape[0])
+        self.fluid = None
+        self.update_interval = 0
+        if self.mode == "dpp":
+            self._setup_fluid()
         self.refresh_forces()
+
+    def _setup_fluid(self) -> None:
+        """Pore-pressure grid up to the water level, coupled every `update_interval` steps."""
+        from liqsim.fluid import FluidCoupling, make_grid
+
+        spec = self.spec
+        s = self.state
+        phi0 = self.sample(self.spec.output.bin_height * self.d_mean, 4)["mean_porosity"]
+        self.kappa0, self.alpha = kappa0_alpha(spec, phi0)
+        grid = make_grid(
+            s.width, self.water_level, spec.fluid.grid_spacing * self.d_mean, self.d_mean
+        )
+        self.fluid = FluidCoupling(
+            grid,
+            compressibility=spec.fluid.compressibility,
+            viscosity=spec.fluid.viscosity,
+            alpha=self.alpha,
+            scheme=spec.fluid.scheme,
+            linear_solver=spec.fluid.linear_solver,
+            allow_unstable=spec.fluid.allow_unstable,
+        )
+        self.update_interval = coupling_interval(spec, self.dt, self.kappa0, phi0)
+        # P' = 0 (hydrostatic) and no seepage force until the first update
+        self._wall_at_update = self.wall_x
+        self.state.disp_x[:] = 0.0
+        self.state.disp_z[:] = 0.0
 
     # --- wall schedule -------------------------------------------------------------------
     def set_event(self, event: ShakeEvent | RestEvent | None, record=None) -> None:
@@ -128,18 +180,50 @@ class Model:
         n = s.n_total
         fx, fz, tq = np.empty(n), np.empty(n), np.empty(n)
         xi = s.xi.copy()  # a force evaluation at fixed time must not advance the history
-        compute_forces(
+        forces_once(
             s.x, s.z, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, self.ext_fx, self.ext_fz,
             s.start, s.nbr, xi, self._fn, self._ft,
             s.n_mobile, s.width, self.kn, self.kt, self.gamma, self.mu, 0.0, GRAVITY,
-            self.rho_f, self.water_level, fx, fz, tq,
+            self.rho_f, self.water_level, fx, fz, tq, numba.get_num_threads(),
         )  # fmt: skip
         s.ax[:] = fx * s.inv_m
         s.az[:] = fz * s.inv_m
         s.aw[:] = tq * s.inv_inertia
 
+    def _update_fluid(self, interval: float) -> None:
+        """Grain → grid, advance P' over `interval`, grid → grain seepage forces.
+
+        The compaction source uses each grain's displacement since the previous update
+        (`disp_x`, `disp_z`), i.e. the mean grain velocity over the coupling interval.
+        """
+        s = self.state
+        t0 = wallclock.perf_counter()
+        n = s.n_mobile
+        s.disp_x[n:] = self.wall_x - self._wall_at_update
+        s.disp_z[n:] = 0.0
+        self.fluid.update(interval, s.x, s.z, s.r, s.disp_x, s.disp_z, s.vx, s.vz, n)
+        self.fluid.seepage_forces(s.x, s.z, s.r, n, self.ext_fx, self.ext_fz)
+        s.disp_x[:] = 0.0
+        s.disp_z[:] = 0.0
+        self._wall_at_update = self.wall_x
+        self.fluid_seconds += wallclock.perf_counter() - t0
+
     def advance(self, n_steps: int) -> None:
-        """Advance `n_steps` time steps of `dt` (one kernel call)."""
+        """Advance `n_steps` time steps of `dt`; in dpp the fluid is updated on its cadence."""
+        if self.fluid is None:
+            self._advance_grains(n_steps)
+            return
+        k = self.update_interval
+        while n_steps > 0:
+            todo = min(n_steps, k - self._since_update)
+            self._advance_grains(todo)
+            self._since_update += todo
+            n_steps -= todo
+            if self._since_update >= k:
+                self._update_fluid(self._since_update * self.dt)
+                self._since_update = 0
+
+    def _advance_grains(self, n_steps: int) -> None:
         if n_steps <= 0:
             return
         s = self.state
@@ -156,10 +240,21 @@ class Model:
             s.n_mobile, s.width, self.skin, self.kn, self.kt, self.gamma, self.mu, GRAVITY,
             self.rho_f, self.water_level,
             ev.code, ev.amplitude, ev.omega, ev.t_start, ev.x_start, ev.rec_t, ev.rec_x,
+            numba.get_num_threads(),
         )  # fmt: skip
         self.max_overlap = max(self.max_overlap, ov)
         self.n_rebuilds += nreb
         self.steps_done += n_steps
+
+    def reset_timers(self) -> None:
+        self.fluid_seconds = 0.0
+        self.n_rebuilds = 0
+
+    def memory_bytes(self) -> int:
+        """Bytes held in per-grain and per-contact arrays of the model."""
+        arrays = [v for v in vars(self.state).values() if hasattr(v, "nbytes")]
+        arrays += [self._fn, self._ft, self.ext_fx, self.ext_fz]
+        return int(sum(a.nbytes for a in arrays))
 
     # --- diagnostics ---------------------------------------------------------------------
     def surface_height(self) -> float:
@@ -183,11 +278,34 @@ class Model:
             and np.isfinite(s.vz).all() and np.isfinite(s.w).all()
         )  # fmt: skip
 
-    def sample(self, bin_height: float, n_bins: int) -> dict[str, np.ndarray | float]:
-        """Sub-layer fields and layer scalars now; `max_overlap` is reset after reading."""
+    def mean_velocities(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each grain's mean velocity since the previous call (displacement / elapsed time).
+
+        Snapshots of a vibrating packing alias the contact rattling (grain-scale velocity
+        fluctuations exceed u_terminal many times over); the interval mean does not. On the
+        first call, or when no time has passed, the instantaneous velocities are returned.
+        """
         s = self.state
+        elapsed = self.t - getattr(self, "_t_mean", self.t)
+        if elapsed <= 0.0:
+            vx, vz = s.vx.copy(), s.vz.copy()
+        else:
+            dx = s.x - self._x_mean
+            dx -= s.width * np.floor(dx / s.width + 0.5)
+            vx = dx / elapsed
+            vz = (s.z - self._z_mean) / elapsed
+        self._x_mean, self._z_mean, self._t_mean = s.x.copy(), s.z.copy(), self.t
+        return vx, vz
+
+    def sample(self, bin_height: float, n_bins: int) -> dict[str, np.ndarray | float]:
+        """Sub-layer fields and layer scalars now; `max_overlap` is reset after reading.
+
+        Sub-layer velocities are means over the time since the previous sample.
+        """
+        s = self.state
+        vx_mean, vz_mean = self.mean_velocities()
         solid, count, u_x, u_z = sublayer_fields(
-            s.x, s.z, s.vx, s.vz, s.r, s.n_mobile, bin_height, n_bins
+            s.x, s.z, vx_mean, vz_mean, s.r, s.n_mobile, bin_height, n_bins
         )
         area = s.width * self.d_mean  # monolayer: the cell is one mean diameter thick
         porosity = 1.0 - solid / (area * bin_height)
@@ -198,6 +316,10 @@ class Model:
         ke, surface = layer_scalars(
             s.x, s.z, s.vx, s.vz, s.w, s.r, s.mass, s.n_mobile, s.width, self.d_mean
         )
+        if self.fluid is not None:
+            pressure, gradient = self.fluid.profiles(centres)
+        else:
+            pressure, gradient = np.zeros(n_bins), np.zeros(n_bins)
         v_mobile = s.volume[: s.n_mobile].sum() + 0.5 * s.volume[s.n_mobile :].sum()
         mean_porosity = 1.0 - v_mobile / (area * surface) if surface > 0 else 1.0
         out = {
@@ -207,8 +329,8 @@ class Model:
             "shear_stress": shear / area,
             "normal_stress": normal / area,
             "grain_count": count,
-            "pressure": np.zeros(n_bins),
-            "pressure_gradient": np.zeros(n_bins),
+            "pressure": pressure,
+            "pressure_gradient": gradient,
             "wall_x": self.wall_x,
             "wall_u": self.wall_u,
             "mean_porosity": mean_porosity,

@@ -24,6 +24,7 @@ from liqsim.config.loading import spec_to_yaml
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import InstabilityError
 from liqsim.grains.packing import fill_fluid, load_or_prepare
+from liqsim.grains.records import load_record
 from liqsim.model import Model
 from liqsim.output.netcdf import ResultWriter
 
@@ -120,6 +121,17 @@ class Simulation:
         self._record(first)
         self.add_callback(Callback("instability", check_instability))
 
+    def _event_attrs(self, records) -> None:
+        """Per-event schedule and shaking measures as array attributes `event_*`."""
+        n = len(self.spec.shaking)
+        self.event_start = np.full(n, np.nan)
+        self.event_end = np.full(n, np.nan)
+        rows = [
+            shaking_measures(ev, self.spec.grains.density, rec)
+            for ev, rec in zip(self.spec.shaking, records, strict=True)
+        ]
+        self.event_measures = {f"event_{k}": np.array([r[k] for r in rows]) for k in rows[0]}
+
     def add_callback(self, cb: Callback) -> None:
         self.callbacks.append(cb)
 
@@ -139,19 +151,34 @@ class Simulation:
     # --- the loop --------------------------------------------------------------------------
     def run(self) -> Path:
         """Run the whole schedule; returns the result path. `completed = 1` only at the end."""
+        spec = self.spec
+        # inputs are read before anything is written
+        records = [
+            load_record(ev.file, ev.scale)
+            if isinstance(ev, ShakeEvent) and ev.waveform == "record"
+            else None
+            for ev in spec.shaking
+        ]
         self.setup()
         start = wallclock.perf_counter()
-        spec = self.spec
         model = self.model
         n_int = max(1, int(round(spec.output.interval / model.dt)))
-        plan = [_event_steps(ev, model.dt) for ev in spec.shaking]
+        plan = [
+            _event_steps(ev, model.dt, rec) for ev, rec in zip(spec.shaking, records, strict=True)
+        ]
+        self._event_attrs(records)
         total_steps = sum(plan)
         self.progress = Progress(total_steps, model.dt, quiet=self.quiet)
         ok = False
         try:
-            for ev, n_steps in zip(spec.shaking, plan, strict=True):
-                model.set_event(ev)
+            for idx, (ev, rec, n_steps) in enumerate(zip(spec.shaking, records, plan, strict=True)):
+                model.set_event(ev, rec)
+                event_callbacks = list(self.callbacks)
+                until = getattr(ev, "until", None)
+                if until is not None and until.front_height is not None:
+                    event_callbacks.append(Callback("until_front", FrontStop(until.front_height)))
                 done = 0
+                self.event_start[idx] = model.t
                 try:
                     while done < n_steps:
                         k = min(n_int, n_steps - done)
@@ -159,14 +186,16 @@ class Simulation:
                         done += k
                         self._record(model.sample(self.bin_height, self.n_bins))
                         self.progress.update(k, model.t)
-                        for cb in self.callbacks:
+                        for cb in event_callbacks:
                             if cb.wall is None:
                                 cb.func(self)
                             elif wallclock.perf_counter() - cb._last >= cb.wall:
                                 cb._last = wallclock.perf_counter()
                                 cb.func(self)
-                except StopEvent:
+                except StopEvent as stop:
+                    self.say(f"event {idx} stopped at t = {model.t:.4g} s: {stop}")
                     self.progress.update(n_steps - done, model.t, skipped=True)
+                self.event_end[idx] = model.t
             ok = True
         finally:
             self.progress.close()
@@ -175,6 +204,9 @@ class Simulation:
             self.writer.close(
                 completed=ok,
                 attrs={
+                    **self.event_measures,
+                    "event_start": self.event_start,
+                    "event_end": self.event_end,
                     "wall_seconds": wall,
                     "steps": model.steps_done,
                     "neighbor_rebuilds": model.n_rebuilds,
@@ -184,11 +216,60 @@ class Simulation:
         return self.out_path
 
 
-def _event_steps(ev: ShakeEvent | RestEvent, dt: float) -> int:
+def _event_steps(ev: ShakeEvent | RestEvent, dt: float, record=None) -> int:
     if isinstance(ev, RestEvent):
         return int(round(ev.rest / dt))
-    duration = ev.duration if ev.duration is not None else UNTIL_TIME_LIMIT
+    if ev.waveform == "record":
+        length = float(record[0][-1])
+        duration = min(ev.duration, length) if ev.duration is not None else length
+    else:
+        duration = ev.duration if ev.duration is not None else UNTIL_TIME_LIMIT
     return int(round(duration / dt))
+
+
+def shaking_measures(ev: ShakeEvent | RestEvent, density: float, record=None) -> dict:
+    """PGV, PGA, energy density e = ρ_s PGV²/4 and seismic power Sp = e f (PHYSICS.md §4)."""
+    if isinstance(ev, RestEvent):
+        return {"pgv": 0.0, "pga": 0.0, "energy_density": 0.0, "seismic_power": 0.0}
+    if ev.waveform == "record":
+        t, x = record
+        v = np.gradient(x, t)
+        pgv = float(np.abs(v).max())
+        pga = float(np.abs(np.gradient(v, t)).max())
+        return {"pgv": pgv, "pga": pga, "energy_density": density * pgv**2 / 4,
+                "seismic_power": math.nan}  # fmt: skip
+    omega = 2 * math.pi * ev.frequency
+    pgv = ev.amplitude * omega
+    e = density * pgv**2 / 4
+    return {"pgv": pgv, "pga": ev.amplitude * omega**2, "energy_density": e,
+            "seismic_power": e * ev.frequency}  # fmt: skip
+
+
+class FrontStop:
+    """`until: {front_height: f}`: stop the event when the front reaches f·H.
+
+    The front is the one `liqsim analyze` detects (`liqsim.analysis.front_height`, causal
+    time smoothing), evaluated on the samples of the current event every `every` samples.
+    """
+
+    def __init__(self, fraction: float, every: int = 5):
+        self.fraction = fraction
+        self.every = every
+        self.times: list[float] = []
+        self.u_sz: list[np.ndarray] = []
+
+    def __call__(self, sim: Simulation) -> None:
+        from liqsim.analysis import front_height
+
+        self.times.append(sim.model.t)
+        self.u_sz.append(sim.last["u_sz"])
+        if len(self.times) % self.every:
+            return
+        h = front_height(
+            np.asarray(self.times), sim.z, np.asarray(self.u_sz), sim.attrs["u_terminal"]
+        )
+        if np.isfinite(h[-1]) and h[-1] >= self.fraction * sim.layer_height:
+            raise StopEvent(f"front reached {h[-1]:.4g} m")
 
 
 def check_instability(sim: Simulation) -> None:

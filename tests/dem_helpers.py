@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
-from liqsim.grains.kernels import advance, compute_forces
+from liqsim.grains.kernels import advance, forces_once
 from liqsim.grains.neighbors import build_neighbor_list
 from liqsim.grains.state import GrainState
 
@@ -39,7 +40,7 @@ class KernelRun:
         self.fn = np.zeros(s.nbr.shape[0])
         self.ft = np.zeros(s.nbr.shape[0])
         fx, fz, tq = np.empty(n), np.empty(n), np.empty(n)
-        compute_forces(
+        forces_once(
             s.x,
             s.z,
             s.vx,
@@ -69,6 +70,7 @@ class KernelRun:
             fx,
             fz,
             tq,
+            numba.get_num_threads(),
         )
         s.ax[:] = fx * s.inv_m
         s.az[:] = fz * s.inv_m
@@ -124,6 +126,7 @@ class KernelRun:
             0.0,
             np.zeros(2),
             np.zeros(2),
+            numba.get_num_threads(),
         )
         self.t, s.start, s.nbr, s.xi, self.fn, self.ft, s.wall_ref, ov = out[:8]
         self.max_overlap = max(self.max_overlap, ov)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from liqsim.grains.contact import contact_force
 from liqsim.grains.neighbors import build_neighbor_list, periodic_dx
@@ -33,9 +33,47 @@ def immersed_volume(z, r, volume, water_level):
 
 
 @njit(cache=True)
+def chunk_plan(start, nbr, n_mobile, n_chunks):
+    """Split mobile grains into contiguous index chunks of about equal contact-list length.
+
+    A chunk adds each pair's reaction directly to grain j when j lies in the same chunk;
+    pairs whose j lies in a later chunk ("cross" pairs, few when grains are spatially
+    sorted) store the reaction per contact, and a serial pass adds it after the parallel
+    loop. That keeps the parallel force loop free of write races and its summation order
+    fixed for a given thread count (reproducible results).
+    """
+    bounds = np.empty(n_chunks + 1, dtype=np.int64)
+    total = start[n_mobile]
+    i = 0
+    for c in range(n_chunks):
+        target = (total * c) // n_chunks
+        while i < n_mobile and start[i] < target:
+            i += 1
+        bounds[c] = i
+    bounds[n_chunks] = n_mobile
+    n_cross = 0
+    for c in range(n_chunks):
+        for i in range(bounds[c], bounds[c + 1]):
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                if bounds[c + 1] <= j < n_mobile:
+                    n_cross += 1
+    cross = np.empty(n_cross, dtype=np.int64)
+    q = 0
+    for c in range(n_chunks):
+        for i in range(bounds[c], bounds[c + 1]):
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                if bounds[c + 1] <= j < n_mobile:
+                    cross[q] = k
+                    q += 1
+    return bounds, cross
+
+
+@njit(cache=True, parallel=True)
 def compute_forces(
     x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
-    start, nbr, xi, fn_store, ft_store,
+    start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
     n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
     fx, fz, tq,
 ):  # fmt: skip
@@ -43,62 +81,98 @@ def compute_forces(
 
     m du/dt = m g − V_imm ρ_f g + Σ_j F_ij + F_ext (PHYSICS.md §2; F_ext is the seepage force).
     Updates the tangential histories `xi` and stores the per-contact force magnitudes.
+    Forces on wall grains are not accumulated (the wall's motion is prescribed).
     """
-    n_total = x.shape[0]
-    for i in range(n_total):
-        fx[i] = 0.0
-        fz[i] = 0.0
-        tq[i] = 0.0
-    for i in range(n_mobile):
-        fx[i] = ext_fx[i]
-        fz[i] = ext_fz[i] - mass[i] * gravity
-        if rho_f > 0.0:
-            fz[i] += rho_f * gravity * immersed_volume(z[i], r[i], volume[i], water_level)
-    max_overlap = 0.0
-    for i in range(n_mobile):
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            dx = periodic_dx(x[j] - x[i], width)
-            dz = z[j] - z[i]
-            rs = r[i] + r[j]
-            d2 = dx * dx + dz * dz
-            if d2 >= rs * rs:
-                xi[k] = 0.0  # contact open: history dropped
-                fn_store[k] = 0.0
-                ft_store[k] = 0.0
-                continue
-            d = math.sqrt(d2)
-            nx = dx / d
-            nz = dz / d
-            delta = rs - d
-            # contact-point velocity of i relative to j (i's point at +r_i n, j's at −r_j n)
-            vcx = (vx[i] + w[i] * r[i] * nz) - (vx[j] - w[j] * r[j] * nz)
-            vcz = (vz[i] - w[i] * r[i] * nx) - (vz[j] + w[j] * r[j] * nx)
-            tx = -nz
-            tz = nx
-            vn = vcx * nx + vcz * nz
-            vt = vcx * tx + vcz * tz
-            m_eff = 1.0 / (inv_m[i] + inv_m[j])
-            fn, ft, xi[k] = contact_force(delta, vn, vt, xi[k], m_eff, kn, kt, gamma, mu, dt)
-            fn_store[k] = fn
-            ft_store[k] = ft
-            # force on i: −F_n n + F_t t; equal and opposite on j
-            fix = -fn * nx + ft * tx
-            fiz = -fn * nz + ft * tz
-            fx[i] += fix
-            fz[i] += fiz
-            fx[j] -= fix
-            fz[j] -= fiz
-            lever = nz * fix - nx * fiz
-            tq[i] += r[i] * lever
-            tq[j] += r[j] * lever
-            ov = delta / min(r[i], r[j])
-            if ov > max_overlap:
-                max_overlap = ov
-    return max_overlap
+    n_chunks = bounds.shape[0] - 1
+    chunk_overlap = np.zeros(n_chunks)
+    for c in prange(n_chunks):
+        lo = bounds[c]
+        hi = bounds[c + 1]
+        for i in range(lo, hi):
+            fx[i] = ext_fx[i]
+            fz[i] = ext_fz[i] - mass[i] * gravity
+            tq[i] = 0.0
+            if rho_f > 0.0:
+                fz[i] += rho_f * gravity * immersed_volume(z[i], r[i], volume[i], water_level)
+        max_overlap = 0.0
+        for i in range(lo, hi):
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                dx = periodic_dx(x[j] - x[i], width)
+                dz = z[j] - z[i]
+                rs = r[i] + r[j]
+                d2 = dx * dx + dz * dz
+                if d2 >= rs * rs:
+                    xi[k] = 0.0  # contact open: history dropped
+                    fn_store[k] = 0.0
+                    ft_store[k] = 0.0
+                    if j >= hi and j < n_mobile:
+                        cfx[k] = 0.0
+                        cfz[k] = 0.0
+                        ctq[k] = 0.0
+                    continue
+                d = math.sqrt(d2)
+                nx = dx / d
+                nz = dz / d
+                delta = rs - d
+                # contact-point velocity of i relative to j (i's point at +r_i n, j's at −r_j n)
+                vcx = (vx[i] + w[i] * r[i] * nz) - (vx[j] - w[j] * r[j] * nz)
+                vcz = (vz[i] - w[i] * r[i] * nx) - (vz[j] + w[j] * r[j] * nx)
+                tx = -nz
+                tz = nx
+                vn = vcx * nx + vcz * nz
+                vt = vcx * tx + vcz * tz
+                m_eff = 1.0 / (inv_m[i] + inv_m[j])
+                fn, ft, xi[k] = contact_force(delta, vn, vt, xi[k], m_eff, kn, kt, gamma, mu, dt)
+                fn_store[k] = fn
+                ft_store[k] = ft
+                # force on i: −F_n n + F_t t; equal and opposite on j
+                fix = -fn * nx + ft * tx
+                fiz = -fn * nz + ft * tz
+                lever = nz * fix - nx * fiz
+                fx[i] += fix
+                fz[i] += fiz
+                tq[i] += r[i] * lever
+                if j < hi:
+                    fx[j] -= fix
+                    fz[j] -= fiz
+                    tq[j] += r[j] * lever
+                elif j < n_mobile:
+                    cfx[k] = -fix
+                    cfz[k] = -fiz
+                    ctq[k] = r[j] * lever
+                ov = delta / min(r[i], r[j])
+                if ov > max_overlap:
+                    max_overlap = ov
+        chunk_overlap[c] = max_overlap
+    for q in range(cross.shape[0]):
+        k = cross[q]
+        j = nbr[k]
+        fx[j] += cfx[k]
+        fz[j] += cfz[k]
+        tq[j] += ctq[k]
+    return chunk_overlap.max()
 
 
 @njit(cache=True)
+def forces_once(
+    x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
+    start, nbr, xi, fn_store, ft_store,
+    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
+    fx, fz, tq, n_chunks,
+):  # fmt: skip
+    """`compute_forces` with its own chunk plan, for a single evaluation outside `advance`."""
+    bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
+    k = nbr.shape[0]
+    return compute_forces(
+        x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
+        start, nbr, xi, fn_store, ft_store, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
+        n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
+        fx, fz, tq,
+    )  # fmt: skip
+
+
+@njit(cache=True, parallel=True)
 def advance(
     n_steps, t, dt,
     x, z, vx, vz, w, ax, az, aw,
@@ -106,7 +180,7 @@ def advance(
     start, nbr, xi, fn_store, ft_store,
     x_ref, z_ref, wall_ref, disp_x, disp_z,
     n_mobile, width, skin, kn, kt, gamma, mu, gravity, rho_f, water_level,
-    code, amplitude, omega, t_start, x_start, rec_t, rec_x,
+    code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks,
 ):  # fmt: skip
     """Advance the grains `n_steps` velocity-Verlet steps of `dt` from time `t`.
 
@@ -118,11 +192,18 @@ def advance(
     is rebuilt inside the loop whenever a pair could have closed the skin (2 max
     displacement > skin, wall displacement counted).
 
+    `n_chunks` (the thread count) fixes the force-summation order: same count, same result.
+
     Returns (t, start, nbr, xi, fn_store, ft_store, wall_ref, max_overlap, n_rebuilds, wall_x,
     wall_u); arrays are returned because a rebuild replaces them.
     """
     n_total = x.shape[0]
     n_wall = n_total - n_mobile
+    bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
+    cfx = np.zeros(nbr.shape[0])
+    cfz = np.zeros(nbr.shape[0])
+    ctq = np.zeros(nbr.shape[0])
+    chunk_d2 = np.zeros(n_chunks)
     vpx = np.empty(n_total)
     vpz = np.empty(n_total)
     vpw = np.empty(n_total)
@@ -137,30 +218,33 @@ def advance(
         t_new = t + dt
         wall_x, wall_u = wall_motion(t_new, code, amplitude, omega, t_start, x_start, rec_t, rec_x)
         # half-kick and drift of mobile grains
-        max_d2 = 0.0
-        for i in range(n_mobile):
-            hx = vx[i] + 0.5 * dt * ax[i]
-            hz = vz[i] + 0.5 * dt * az[i]
-            hw = w[i] + 0.5 * dt * aw[i]
-            vpx[i] = hx + 0.5 * dt * ax[i]
-            vpz[i] = hz + 0.5 * dt * az[i]
-            vpw[i] = hw + 0.5 * dt * aw[i]
-            vx[i] = hx
-            vz[i] = hz
-            w[i] = hw
-            x[i] += dt * hx
-            z[i] += dt * hz
-            disp_x[i] += dt * hx
-            disp_z[i] += dt * hz
-            if x[i] >= width:
-                x[i] -= width
-            elif x[i] < 0.0:
-                x[i] += width
-            ddx = periodic_dx(x[i] - x_ref[i], width)
-            ddz = z[i] - z_ref[i]
-            d2 = ddx * ddx + ddz * ddz
-            if d2 > max_d2:
-                max_d2 = d2
+        for c in prange(n_chunks):
+            m_d2 = 0.0
+            for i in range(bounds[c], bounds[c + 1]):
+                hx = vx[i] + 0.5 * dt * ax[i]
+                hz = vz[i] + 0.5 * dt * az[i]
+                hw = w[i] + 0.5 * dt * aw[i]
+                vpx[i] = hx + 0.5 * dt * ax[i]
+                vpz[i] = hz + 0.5 * dt * az[i]
+                vpw[i] = hw + 0.5 * dt * aw[i]
+                vx[i] = hx
+                vz[i] = hz
+                w[i] = hw
+                x[i] += dt * hx
+                z[i] += dt * hz
+                disp_x[i] += dt * hx
+                disp_z[i] += dt * hz
+                if x[i] >= width:
+                    x[i] -= width
+                elif x[i] < 0.0:
+                    x[i] += width
+                ddx = periodic_dx(x[i] - x_ref[i], width)
+                ddz = z[i] - z_ref[i]
+                d2 = ddx * ddx + ddz * ddz
+                if d2 > m_d2:
+                    m_d2 = d2
+            chunk_d2[c] = m_d2
+        max_d2 = chunk_d2.max()
         # the wall: prescribed horizontal motion, vertically fixed
         for k in range(n_wall):
             j = n_mobile + k
@@ -179,6 +263,10 @@ def advance(
             start, nbr, xi = build_neighbor_list(x, z, r, n_mobile, width, skin, start, nbr, xi)
             fn_store = np.zeros(nbr.shape[0])
             ft_store = np.zeros(nbr.shape[0])
+            bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
+            cfx = np.zeros(nbr.shape[0])
+            cfz = np.zeros(nbr.shape[0])
+            ctq = np.zeros(nbr.shape[0])
             for i in range(n_mobile):
                 x_ref[i] = x[i]
                 z_ref[i] = z[i]
@@ -186,14 +274,14 @@ def advance(
             n_rebuilds += 1
         ov = compute_forces(
             x, z, vpx, vpz, vpw, r, inv_m, mass, volume, ext_fx, ext_fz,
-            start, nbr, xi, fn_store, ft_store,
+            start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
             fx, fz, tq,
         )  # fmt: skip
         if ov > max_overlap:
             max_overlap = ov
         # second half-kick
-        for i in range(n_mobile):
+        for i in prange(n_mobile):
             ax[i] = fx[i] * inv_m[i]
             az[i] = fz[i] * inv_m[i]
             aw[i] = tq[i] * inv_inertia[i]

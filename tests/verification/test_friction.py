@@ -18,7 +18,7 @@ def test_pointwise_law_sticks_then_caps():
     delta, dt = 1e-6, 1e-6
     fn_expected = KN * delta
     xi = 0.0
-    for step in range(400):
+    for _ in range(400):
         fn, ft, xi_new = contact_force(delta, 0.0, 1e-3, xi, 1.0, KN, KT, 0.0, MU, dt)
         assert fn == pytest.approx(fn_expected)
         if KT * (xi + 1e-3 * dt) <= MU * fn:

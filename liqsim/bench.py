@@ -1,0 +1,151 @@
+"""Throughput benchmark: grain-steps per second of the DEM (and coupled) step on a settled layer.
+
+Packings for the benchmark scenes are prepared once with soft contacts (fast) and cached;
+the benchmark then steps them at the papers' stiffness, so the contact count per grain is
+that of a settled layer while preparation costs seconds instead of minutes.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time as wallclock
+from dataclasses import dataclass
+
+import numba
+
+from liqsim.config import build_spec
+from liqsim.config.schema import RunSpec
+from liqsim.grains.packing import (
+    cache_dir,
+    kinetic_energy_tolerance,
+    load_or_prepare,
+    packing_key,
+    settle,
+)
+from liqsim.model import Model
+from liqsim.output.packing_io import read_packing, write_packing
+
+# (width, height) of the benchmark scenes (PHYSICS.md §5)
+SCENES = {
+    "scene_a": (0.8, 0.28),
+    "scene_b": (0.4, 1.44),
+    "tiny": (0.2, 0.1),
+}
+SOFT_PREP = {"kn": 1.0e6, "kt": 2.64e6, "restitution": 0.5, "friction": 0.5}
+
+
+@dataclass
+class BenchResult:
+    scene: str
+    mode: str
+    n_grains: int
+    steps: int
+    threads: int
+    wall_seconds: float
+    grain_steps_per_second: float
+    fluid_fraction: float
+    neighbor_rebuilds: int
+    contacts_per_grain: float
+    memory_bytes_per_grain: float
+    machine: str
+
+    def as_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+def scene_spec(scene: str, mode: str, width: float | None = None) -> RunSpec:
+    """The run spec of a benchmark scene at the papers' material parameters."""
+    if scene not in SCENES:
+        from liqsim.errors import LiqsimError
+
+        raise LiqsimError(f"Unknown scene {scene!r}; allowed: {', '.join(SCENES)}.")
+    w, h = SCENES[scene]
+    return build_spec(
+        {
+            "name": f"bench-{scene}",
+            "layer": {"width": width or w, "height": h},
+            "fluid": {"mode": mode, "permeability": 6.1e-11},
+            "shaking": [
+                {"waveform": "sine", "amplitude": 4.31e-4, "frequency": 12.04, "duration": 1.0}
+            ],
+        }
+    )
+
+
+def prepared_state(spec: RunSpec):
+    """A settled packing at the spec's stiffness: prepared soft, then relaxed stiff; cached."""
+    path = cache_dir() / f"bench-{packing_key(spec)}.h5"
+    if path.is_file():
+        return read_packing(path)[0]
+    soft = build_spec(
+        {**spec.model_dump(mode="json"), "contact": SOFT_PREP, "time": {"dt_factor": 0.1}}
+    )
+    state, info, _ = load_or_prepare(soft)
+    # the soft overlaps are ~100x the stiff ones: let the layer rebound and settle again
+    model = Model(spec, state, mode="dry", water_level=0.0)
+    tol = kinetic_energy_tolerance(spec, state.n_mobile)
+    settle(model, tol, 0.05, spec.layer.preparation.max_settle_time)
+    state.x_ref[:] = state.x
+    write_packing(path, state, info, spec)
+    return state
+
+
+def bench(
+    scene: str = "scene_a",
+    mode: str = "hpp",
+    steps: int = 20000,
+    warmup: int = 2000,
+    width: float | None = None,
+) -> BenchResult:
+    """Time `steps` shaken steps after `warmup` on a settled packing of `scene`.
+
+    Parameters
+    ----------
+    scene : str
+        ``scene_a``, ``scene_b`` or ``tiny``.
+    mode : str
+        ``dry``, ``hpp`` or ``dpp``.
+    steps, warmup : int
+        Timed steps and untimed steps before them (compilation, elastic adjustment).
+    width : float, optional
+        Override the layer width (the scaling study widens the layer).
+    """
+    spec = scene_spec(scene, mode, width)
+    state = prepared_state(spec)
+    model = Model(spec, state)
+    model.set_event(spec.shaking[0])
+    model.advance(warmup)
+    model.reset_timers()
+    t0 = wallclock.perf_counter()
+    model.advance(steps)
+    wall = wallclock.perf_counter() - t0
+    n = state.n_mobile
+    contacts = float((model._fn > 0).sum()) / n
+    return BenchResult(
+        scene=scene,
+        mode=mode,
+        n_grains=n,
+        steps=steps,
+        threads=numba.get_num_threads(),
+        wall_seconds=wall,
+        grain_steps_per_second=n * steps / wall,
+        fluid_fraction=model.fluid_seconds / wall if wall > 0 else 0.0,
+        neighbor_rebuilds=model.n_rebuilds,
+        contacts_per_grain=contacts,
+        memory_bytes_per_grain=model.memory_bytes() / n,
+        machine=f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores",
+    )
+
+
+def scaling_study(mode: str = "hpp", steps: int = 2000, counts=(1e3, 1e4, 1e5)) -> list:
+    """Benchmark layers of scene A's height widened to hold about `counts` grains."""
+    results = []
+    w0, _ = SCENES["scene_a"]
+    n0 = 2200.0  # grains in scene A's 0.8 m
+    for n in counts:
+        width = w0 * n / n0
+        r = bench("scene_a", mode, steps=steps, warmup=200, width=width)
+        r.scene = f"scene_a@{width:.3g}m"
+        results.append(r)
+    return results
