@@ -9,9 +9,18 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from liqsim.config.derived import GRAVITY, contact_damping, kappa0_alpha, time_step
+from liqsim.config.derived import (
+    GRAVITY,
+    collision_time,
+    contact_damping,
+    kappa0_alpha,
+    sphere_mass,
+    time_step,
+)
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
+from liqsim.errors import InstabilityError
 from liqsim.grains.diagnostics import contact_stress_planes, layer_scalars, sublayer_fields
+from liqsim.grains.distribution import diameter_range
 from liqsim.grains.kernels import advance, forces_once
 from liqsim.grains.neighbors import build_neighbor_list
 from liqsim.grains.state import GrainState
@@ -23,6 +32,8 @@ SKIN_DIAMETERS = 0.1
 # relaxation time τ = κ0 ρ_s (1 − φ0)/η (PHYSICS.md §4); docs/coupling.md has the measurement
 AUTO_COUPLING_FRACTION = 0.5
 MAX_AUTO_INTERVAL = 2000
+# overlap / smaller radius beyond which the contact law is meaningless: the run stops
+OVERLAP_LIMIT = 0.5
 
 
 def drag_relaxation_time(spec: RunSpec, kappa0: float, phi0: float) -> float:
@@ -88,6 +99,7 @@ class Model:
         self.gamma = contact_damping(spec)
         self.mu = spec.contact.friction
         self.d_mean = spec.grains.diameter.mean
+        self.m_min = sphere_mass(diameter_range(spec.grains.diameter)[0], spec.grains.density)
         self.skin = SKIN_DIAMETERS * self.d_mean
         self.t = 0.0
         self.event = WallEvent()
@@ -135,6 +147,7 @@ class Model:
             linear_solver=spec.fluid.linear_solver,
             allow_unstable=spec.fluid.allow_unstable,
         )
+        self._calibrate_permeability(spec)
         self.update_interval = coupling_interval(spec, self.dt, self.kappa0, phi0)
         # P' = 0 (hydrostatic) and no seepage force until the first update
         self._wall_at_update = self.wall_x
@@ -190,6 +203,32 @@ class Model:
         s.az[:] = fz * s.inv_m
         s.aw[:] = tq * s.inv_inertia
 
+    def _calibrate_permeability(self, spec: RunSpec) -> None:
+        """Make κ0 the initial layer's effective vertical permeability on the grid.
+
+        Kozeny-Carman on the grid uses each node's φ and volume-weighted r̄², which differ
+        from the packing-wide φ0 and ⟨r⟩² of κ0 = α ⟨r⟩² φ0³/(1 − φ0)² (a 2D packing is
+        layered at the grid scale, and r̄² weights large grains). With `fluid.permeability`
+        given, α is rescaled so that the harmonic mean over interior grid rows of the
+        row-mean permeability equals κ0 (the permeability vertical seepage sees); with
+        `fluid.alpha` given, κ0 is that effective permeability. `kappa0_formula` keeps the
+        closed-form value.
+        """
+        s = self.state
+        zeros = np.zeros(s.n_total)
+        self.fluid.update(1e-12, s.x, s.z, s.r, zeros, zeros, s.vx, s.vz, s.n_mobile)
+        self.fluid.pressure[:] = 0.0
+        self.fluid.time = 0.0
+        rows = self.fluid.permeability.mean(axis=1)
+        interior = rows[1:-1] if rows.shape[0] > 2 else rows
+        effective = interior.shape[0] / np.sum(1.0 / interior)
+        self.kappa0_formula = self.kappa0
+        if spec.fluid.permeability is not None:
+            self.fluid.alpha *= self.kappa0 / effective
+            self.alpha = self.fluid.alpha
+        else:
+            self.kappa0 = float(effective)
+
     def _update_fluid(self, interval: float) -> None:
         """Grain → grid, advance P' over `interval`, grid → grain seepage forces.
 
@@ -229,7 +268,7 @@ class Model:
         s = self.state
         ev = self.event
         (
-            self.t, s.start, s.nbr, s.xi, self._fn, self._ft, s.wall_ref, ov, nreb,
+            done, self.t, s.start, s.nbr, s.xi, self._fn, self._ft, s.wall_ref, ov, nreb,
             self.wall_x, self.wall_u,
         ) = advance(
             n_steps, self.t, self.dt,
@@ -240,11 +279,32 @@ class Model:
             s.n_mobile, s.width, self.skin, self.kn, self.kt, self.gamma, self.mu, GRAVITY,
             self.rho_f, self.water_level,
             ev.code, ev.amplitude, ev.omega, ev.t_start, ev.x_start, ev.rec_t, ev.rec_x,
-            numba.get_num_threads(),
+            numba.get_num_threads(), OVERLAP_LIMIT,
         )  # fmt: skip
         self.max_overlap = max(self.max_overlap, ov)
         self.n_rebuilds += nreb
-        self.steps_done += n_steps
+        self.steps_done += done
+        if done < n_steps:
+            raise InstabilityError(self.instability_message(ov))
+
+    def instability_message(self, overlap: float) -> str:
+        """What went wrong, with the time step and its stability bound."""
+        t_col = collision_time(self.m_min, self.kn)
+        bound = math.sqrt(2.0) * t_col
+        what = (
+            "the grain state became non-finite"
+            if not math.isfinite(overlap)
+            else f"a contact overlap reached {overlap:.2f} of a grain radius "
+            f"(limit {OVERLAP_LIMIT})"
+        )
+        return (
+            f"The DEM is unstable: at t = {self.t:.6g} s {what}. The time step dt = "
+            f"{self.dt:.3g} s is {self.dt / t_col:.3g} t_col; the velocity-Verlet bound for "
+            f"k_n = {self.kn:.3g} N/m and the smallest grains is sqrt(2) t_col = {bound:.3g} s, "
+            f"and contacts are resolved well only below 0.2 t_col = {0.2 * t_col:.3g} s. Lower "
+            "`time.dt` or `time.dt_factor` (default 0.1), or stiffen `contact.kn` if the "
+            "overlaps come from a load the contacts cannot carry."
+        )
 
     def reset_timers(self) -> None:
         self.fluid_seconds = 0.0

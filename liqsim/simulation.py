@@ -86,7 +86,13 @@ class Simulation:
         self.z = (np.arange(self.n_bins) + 0.5) * self.bin_height
         first = self.model.sample(self.bin_height, self.n_bins)
         self.phi0 = float(first["mean_porosity"])
-        self.derived = derive(spec, phi0=self.phi0, n_grains=state.n_mobile)
+        self.derived = derive(
+            spec,
+            phi0=self.phi0,
+            n_grains=state.n_mobile,
+            kappa0=getattr(self.model, "kappa0", None),  # dpp: the grid's effective κ0
+            alpha=getattr(self.model, "alpha", None),
+        )
         rho_f = 0.0 if self.model.mode == "dry" else spec.fluid.density
         buoyant = (1 - self.phi0) * (spec.grains.density - rho_f) * GRAVITY
         self.sigma0 = np.clip(buoyant * (self.layer_height - self.z), 0.0, None)

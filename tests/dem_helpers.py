@@ -127,8 +127,9 @@ class KernelRun:
             np.zeros(2),
             np.zeros(2),
             numba.get_num_threads(),
+            np.inf,
         )
-        self.t, s.start, s.nbr, s.xi, self.fn, self.ft, s.wall_ref, ov = out[:8]
+        _, self.t, s.start, s.nbr, s.xi, self.fn, self.ft, s.wall_ref, ov = out[:9]
         self.max_overlap = max(self.max_overlap, ov)
         return out
 

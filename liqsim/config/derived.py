@@ -143,8 +143,14 @@ class Derived:
         return asdict(self)
 
 
-def derive(spec: RunSpec, phi0: float | None = None, n_grains: int | None = None) -> Derived:
-    """All derived numbers of a spec; φ0 and N from a packing when known, else nominal."""
+def derive(
+    spec: RunSpec,
+    phi0: float | None = None,
+    n_grains: int | None = None,
+    kappa0: float | None = None,
+    alpha: float | None = None,
+) -> Derived:
+    """All derived numbers of a spec; φ0, N, κ0 and α from the packing and grid when known."""
     phi0 = NOMINAL_PHI0 if phi0 is None else phi0
     dmin, _ = diameter_range(spec.grains.diameter)
     m_min = sphere_mass(dmin, spec.grains.density)
@@ -158,7 +164,9 @@ def derive(spec: RunSpec, phi0: float | None = None, n_grains: int | None = None
     except ValueError:
         e, tc = 0.0, math.inf
     n = estimated_grains(spec, phi0) if n_grains is None else n_grains
-    kappa0, alpha = kappa0_alpha(spec, phi0)
+    k0_spec, alpha_spec = kappa0_alpha(spec, phi0)
+    kappa0 = k0_spec if kappa0 is None else kappa0
+    alpha = alpha_spec if alpha is None else alpha
     fl = spec.fluid
     diffusivity = kappa0 / (fl.compressibility * fl.viscosity * phi0)
     dx = fl.grid_spacing * spec.grains.diameter.mean

@@ -180,7 +180,7 @@ def advance(
     start, nbr, xi, fn_store, ft_store,
     x_ref, z_ref, wall_ref, disp_x, disp_z,
     n_mobile, width, skin, kn, kt, gamma, mu, gravity, rho_f, water_level,
-    code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks,
+    code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks, overlap_limit,
 ):  # fmt: skip
     """Advance the grains `n_steps` velocity-Verlet steps of `dt` from time `t`.
 
@@ -193,9 +193,11 @@ def advance(
     displacement > skin, wall displacement counted).
 
     `n_chunks` (the thread count) fixes the force-summation order: same count, same result.
+    The loop stops early when an overlap exceeds `overlap_limit` (as a fraction of the
+    smaller radius) or turns non-finite: the step is beyond the contact law's stable range.
 
-    Returns (t, start, nbr, xi, fn_store, ft_store, wall_ref, max_overlap, n_rebuilds, wall_x,
-    wall_u); arrays are returned because a rebuild replaces them.
+    Returns (steps_done, t, start, nbr, xi, fn_store, ft_store, wall_ref, max_overlap,
+    n_rebuilds, wall_x, wall_u); arrays are returned because a rebuild replaces them.
     """
     n_total = x.shape[0]
     n_wall = n_total - n_mobile
@@ -214,6 +216,7 @@ def advance(
     n_rebuilds = 0
     wall_x = 0.0
     wall_u = 0.0
+    steps_done = 0
     for _step in range(n_steps):
         t_new = t + dt
         wall_x, wall_u = wall_motion(t_new, code, amplitude, omega, t_start, x_start, rec_t, rec_x)
@@ -280,6 +283,11 @@ def advance(
         )  # fmt: skip
         if ov > max_overlap:
             max_overlap = ov
+        if not ov <= overlap_limit:  # runaway overlap or a non-finite state: stop here
+            max_overlap = ov
+            t = t_new
+            steps_done = _step + 1
+            break
         # second half-kick
         for i in prange(n_mobile):
             ax[i] = fx[i] * inv_m[i]
@@ -289,7 +297,9 @@ def advance(
             vz[i] += 0.5 * dt * az[i]
             w[i] += 0.5 * dt * aw[i]
         t = t_new
+        steps_done = _step + 1
     return (
+        steps_done,
         t,
         start,
         nbr,

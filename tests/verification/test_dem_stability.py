@@ -1,0 +1,75 @@
+"""A DEM time step beyond its bound is caught at run time, with the step and the bound named."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+from conftest import tiny_spec_dict
+from typer.testing import CliRunner
+
+from liqsim.cli import app
+from liqsim.config import build_spec
+from liqsim.errors import InstabilityError
+from liqsim.grains.state import GrainState
+from liqsim.model import Model
+
+
+def test_run_with_huge_time_step_is_stopped_with_clear_message(tmp_path):
+    spec = tiny_spec_dict(time={"dt": 2.0e-4})  # soft grains: t_col ≈ 8.4e-5 s
+    cfg = tmp_path / "bad_dt.yaml"
+    cfg.write_text(yaml.safe_dump(spec))
+    out = tmp_path / "bad.nc"
+    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(out), "--quiet"])
+    assert res.exit_code != 0
+    assert "dt = 0.0002" in res.output and "sqrt(2) t_col" in res.output
+    assert "Traceback" not in res.output
+    if out.exists():  # never marked complete
+        import xarray as xr
+
+        assert int(xr.open_dataset(out).attrs["completed"]) == 0
+
+
+def test_validate_warns_about_the_same_time_step(tmp_path):
+    cfg = tmp_path / "bad_dt.yaml"
+    cfg.write_text(yaml.safe_dump(tiny_spec_dict(time={"dt": 2.0e-4})))
+    res = CliRunner().invoke(app, ["validate", str(cfg)])
+    assert res.exit_code == 0
+    assert "warning" in res.output and "t_col" in res.output
+
+
+@pytest.fixture(scope="module")
+def packing():
+    from liqsim.grains.packing import load_or_prepare
+
+    spec = build_spec(tiny_spec_dict(fluid={"mode": "dry"}))
+    state, _, _ = load_or_prepare(spec)
+    return spec, state
+
+
+@pytest.mark.parametrize("factor", [2.0, 5.0])
+def test_unstable_step_detected_within_bounded_steps(packing, factor):
+    # a settled packing integrated beyond the Verlet bound sqrt(2) t_col: overlaps grow
+    # geometrically and the model stops within a few hundred steps
+    spec, prepared = packing
+    state = GrainState.from_dict({k: np.copy(v) for k, v in prepared.to_dict().items()})
+    m_min = 2640 * math.pi * 0.008**3 / 6
+    spec = spec.model_copy(deep=True)
+    spec.time.dt = factor * math.sqrt(m_min / spec.contact.kn)
+    model = Model(spec, state, mode="dry", water_level=0.0)
+    model.set_event(None)
+    with pytest.raises(InstabilityError, match="sqrt\\(2\\) t_col"):
+        model.advance(1000)
+    assert model.steps_done < 1000
+
+
+def test_stable_step_passes_the_same_check(packing):
+    spec, prepared = packing
+    state = GrainState.from_dict({k: np.copy(v) for k, v in prepared.to_dict().items()})
+    model = Model(spec, state, mode="dry", water_level=0.0)
+    model.set_event(None)
+    model.advance(1000)
+    assert model.steps_done == 1000
+    assert np.isfinite(state.x).all()
