@@ -13,6 +13,7 @@ from liqsim.config.derived import (
     GRAVITY,
     collision_time,
     contact_damping,
+    contact_stiffness,
     kappa0_alpha,
     sphere_mass,
     time_step,
@@ -94,8 +95,7 @@ class Model:
         self.state = state
         self.mode = mode or spec.fluid.mode
         self.dt = time_step(spec)
-        self.kn = spec.contact.kn
-        self.kt = spec.contact.kt
+        self.kn, self.kt = contact_stiffness(spec)
         self.gamma = contact_damping(spec)
         self.mu = spec.contact.friction
         self.d_mean = spec.grains.diameter.mean
@@ -400,3 +400,74 @@ class Model:
         }
         self.max_overlap = 0.0
         return out
+
+    # --- checkpoints ---------------------------------------------------------------------
+    # composite members, checkpointed by their own rules (not as plain attributes)
+    _CHECKPOINT_MEMBERS = ("spec", "state", "event", "fluid")
+
+    def checkpoint_state(self) -> dict:
+        """Everything that evolves during a run, to continue it bit for bit.
+
+        Returns
+        -------
+        dict
+            ``grains``: every `GrainState` field (positions, velocities, accelerations,
+            displacement accumulators, Verlet references x_ref/z_ref/wall_ref, neighbour list
+            start/nbr with tangential histories xi); ``event``: the `WallEvent` fields
+            (record arrays included); ``fluid``: `FluidCoupling.state()` or None;
+            ``scalars`` and ``arrays``: every other attribute holding a number, string,
+            None or array (clock `t`, `steps_done`, `wall_x`/`wall_u`, contact forces
+            `_fn`/`_ft`, seepage forces `ext_fx`/`ext_fz`, the fluid cadence
+            `_since_update`/`_wall_at_update`, the mean-velocity references
+            `_x_mean`/`_z_mean`/`_t_mean`, `max_overlap`, counters). Constants derived from
+            the spec are included too; restoring them into a model of the same spec is a
+            no-op. All arrays are copies.
+        """
+        scalars: dict = {}
+        arrays: dict = {}
+        for name, value in vars(self).items():
+            if name in self._CHECKPOINT_MEMBERS:
+                continue
+            if isinstance(value, np.ndarray):
+                arrays[name] = value.copy()
+            elif value is None or isinstance(value, bool | int | float | str | np.generic):
+                scalars[name] = value
+        grains = {
+            k: (v.copy() if isinstance(v, np.ndarray) else v)
+            for k, v in self.state.to_dict().items()
+        }
+        event = {
+            k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in vars(self.event).items()
+        }
+        return {
+            "grains": grains,
+            "event": event,
+            "fluid": None if self.fluid is None else self.fluid.state(),
+            "scalars": scalars,
+            "arrays": arrays,
+        }
+
+    def restore_state(self, d: dict) -> None:
+        """Continue from `checkpoint_state()` of a model built from the same spec and packing.
+
+        Plain attributes this model has but the checkpointed one had not (e.g. made by a
+        later sample) are removed, so the two models agree attribute by attribute.
+        """
+        def copied(tree: dict) -> dict:
+            return {k: (np.array(v) if isinstance(v, np.ndarray) else v) for k, v in tree.items()}
+
+        self.state = GrainState.from_dict(copied(d["grains"]))
+        self.event = WallEvent(**copied(d["event"]))
+        if self.fluid is not None:
+            self.fluid.load_state(d["fluid"])
+        saved = {**d["scalars"], **d["arrays"]}
+        for name, value in list(vars(self).items()):
+            plain = value is None or isinstance(
+                value, np.ndarray | bool | int | float | str | np.generic
+            )
+            if plain and name not in self._CHECKPOINT_MEMBERS and name not in saved:
+                delattr(self, name)
+        for name, value in d["scalars"].items():
+            setattr(self, name, value)
+        for name, value in d["arrays"].items():
+            setattr(self, name, np.array(value, copy=True))

@@ -31,22 +31,32 @@ def collision_time(m_min: float, kn: float) -> float:
     return math.sqrt(m_min / kn)
 
 
+def contact_stiffness(spec: RunSpec) -> tuple[float, float]:
+    """(k_n, k_t) in effect: the spec's values times `contact.softening`."""
+    c = spec.contact
+    return c.kn * c.softening, c.kt * c.softening
+
+
 def time_step(spec: RunSpec) -> float:
-    """Δt = dt_factor · t_col,min unless `time.dt` is given."""
+    """Δt = dt_factor · t_col,min unless `time.dt` is given (t_col with the softened k_n)."""
     if spec.time.dt is not None:
         return spec.time.dt
     dmin, _ = diameter_range(spec.grains.diameter)
-    return spec.time.dt_factor * collision_time(
-        sphere_mass(dmin, spec.grains.density), spec.contact.kn
-    )
+    kn, _ = contact_stiffness(spec)
+    return spec.time.dt_factor * collision_time(sphere_mass(dmin, spec.grains.density), kn)
 
 
 def contact_damping(spec: RunSpec) -> float:
-    """γ (s⁻¹, on m_eff): as given, or from `contact.restitution` for two mean grains."""
+    """γ (s⁻¹, on m_eff) in effect.
+
+    As given times sqrt(softening) (same restitution at softened k_n), or chosen so that two
+    mean grains collide with `contact.restitution`.
+    """
+    kn, _ = contact_stiffness(spec)
     if spec.contact.damping is not None:
-        return spec.contact.damping
+        return spec.contact.damping * math.sqrt(spec.contact.softening)
     m = mean_grain_mass(spec)
-    return damping_for_restitution(spec.contact.kn, 0.5 * m, spec.contact.restitution)
+    return damping_for_restitution(kn, 0.5 * m, spec.contact.restitution)
 
 
 def mean_grain_mass(spec: RunSpec) -> float:
@@ -154,12 +164,13 @@ def derive(
     phi0 = NOMINAL_PHI0 if phi0 is None else phi0
     dmin, _ = diameter_range(spec.grains.diameter)
     m_min = sphere_mass(dmin, spec.grains.density)
-    t_col = collision_time(m_min, spec.contact.kn)
+    kn, _ = contact_stiffness(spec)
+    t_col = collision_time(m_min, kn)
     dt = time_step(spec)
     gamma = contact_damping(spec)
     m_mean = mean_grain_mass(spec)
     try:
-        col = collision(spec.contact.kn, gamma, 0.5 * m_mean)
+        col = collision(kn, gamma, 0.5 * m_mean)
         e, tc = col["restitution"], col["duration"]
     except ValueError:
         e, tc = 0.0, math.inf

@@ -78,6 +78,10 @@ class Contact(Section):
     damping: NonNegFloat | None = 2.16e5
     restitution: Annotated[float, Field(gt=0, le=1)] | None = None
     friction: NonNegFloat = 0.5
+    # fidelity knob: k_n and k_t are multiplied by `softening` and γ by sqrt(softening),
+    # which keeps the restitution (a function of γ/sqrt(k_n/m_eff)) and allows a time step
+    # 1/sqrt(softening) times larger; see docs/fidelity.md for what it costs in accuracy
+    softening: Annotated[float, Field(gt=0, le=1)] = 1.0
 
     @model_validator(mode="before")
     @classmethod

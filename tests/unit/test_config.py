@@ -138,3 +138,12 @@ def test_validate_warns_about_large_time_step(tmp_path):
 def test_version():
     res = runner.invoke(app, ["--version"])
     assert res.exit_code == 0 and "liqsim" in res.output
+
+
+@pytest.mark.parametrize("softening", [1e-1, 1e-2, 1e-4])
+def test_softening_keeps_restitution_and_scales_time_step(softening):
+    stiff = derive(build_spec({}))
+    soft = derive(build_spec({"contact": {"softening": softening}}))
+    assert soft.restitution == pytest.approx(stiff.restitution, rel=1e-9)
+    assert soft.dt == pytest.approx(stiff.dt / math.sqrt(softening), rel=1e-9)
+    assert soft.contact_duration == pytest.approx(stiff.contact_duration / math.sqrt(softening))
