@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import shlex
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -65,18 +66,54 @@ def run(
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Result file.")] = None,
     set_: SetOpt = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress output.")] = False,
+    resume: Annotated[
+        bool,
+        typer.Option("--resume", help="Continue from the checkpoint beside the result file."),
+    ] = False,
+    force: Annotated[
+        bool,
+        typer.Option(
+            "--force",
+            help="Run although the cost or memory estimate exceeds this machine, or start "
+            "over although a checkpoint of this spec could be resumed.",
+        ),
+    ] = False,
 ):
-    """Run a spec and write a NetCDF result file."""
+    """Run a spec and write a NetCDF result file (checkpointed; see docs/reliability.md)."""
     from liqsim.config import load_spec
+    from liqsim.simulation import Interrupted, resumable_checkpoint
     from liqsim.simulation import run as run_simulation
 
     spec = load_spec(config, set_)
     if spec.model == "front":
         from liqsim.front import run_front
 
+        if resume:
+            typer.echo("note: front runs have no checkpoints; running from the start", err=True)
         path = run_front(spec, output)
-    else:
-        path = run_simulation(spec, output, quiet=quiet)
+        typer.echo(str(path))
+        return
+    out = output or Path(spec.output.path)
+    if not resume and not force:
+        from liqsim.config.checks import check_resources
+
+        check_resources(spec, out)
+        ckpt = resumable_checkpoint(spec, out)
+        if ckpt is not None:
+            raise LiqsimError(
+                f"`{ckpt}` holds a checkpoint of this spec: add --resume to continue it, or "
+                "--force to start over (the checkpoint and the partial result are replaced)."
+            )
+    try:
+        path = run_simulation(spec, output, quiet=quiet, resume=resume)
+    except Interrupted as exc:
+        again = ["liqsim", "run", str(config), "--resume"]
+        if output is not None:
+            again += ["-o", str(output)]
+        for item in set_ or []:
+            again += ["--set", item]
+        typer.echo(f"interrupted: {exc.summary} Resume with: {shlex.join(again)}", err=True)
+        raise typer.Exit(128 + exc.signum) from None
     typer.echo(str(path))
 
 

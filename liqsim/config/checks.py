@@ -1,9 +1,15 @@
-"""Warnings for settings outside their documented safe range (printed by `liqsim validate`)."""
+"""Spec checks: warnings for unsafe settings (`liqsim validate`), cost refusal (`liqsim run`)."""
 
 from __future__ import annotations
 
-from liqsim.config.derived import Derived
+import math
+import os
+import shutil
+from pathlib import Path
+
+from liqsim.config.derived import ASSUMED_THROUGHPUT, Derived, derive
 from liqsim.config.schema import RunSpec
+from liqsim.errors import LiqsimError
 
 # dt_factor above which contacts are resolved by fewer than ~15 steps (docs/verification.md)
 SAFE_DT_FACTOR = 0.2
@@ -24,3 +30,114 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
             f"{spec.contact.kn:.3g} N/m; give `contact.restitution` instead when softening."
         )
     return out
+
+
+# --- cost and memory refusal (`liqsim run` without --force) ------------------------------
+# the longest run `liqsim run` starts without --force (estimated wall seconds)
+MAX_WALL_SECONDS = 24 * 3600.0
+# memory per grain of a run: grain arrays, neighbour list and contact histories, fluid share
+BYTES_PER_GRAIN = 2048
+# the share of this machine's memory (RAM) a run may take without --force
+MAX_MEMORY_FRACTION = 0.5
+# the share of the free disk space at the result path its file may take without --force
+MAX_DISK_FRACTION = 0.5
+# bytes per (sample, sub-layer) of the result file: 8 (time, z) fields, 8 bytes each
+BYTES_PER_SAMPLE_BIN = 64
+
+
+def machine_memory_bytes() -> int | None:
+    """Physical memory of this machine (bytes), or None where it cannot be read."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def free_disk_bytes(path: str | Path) -> int | None:
+    """Free space on the file system that will hold `path` (bytes), or None."""
+    folder = Path(path).resolve().parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    try:
+        return int(shutil.disk_usage(folder).free)
+    except OSError:
+        return None
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 3600:
+        return f"{seconds / 60:.3g} min"
+    if seconds < 3 * 86400:
+        return f"{seconds / 3600:.3g} h"
+    return f"{seconds / 86400:.3g} days"
+
+
+def resource_problems(
+    spec: RunSpec,
+    out_path: str | Path | None = None,
+    memory_bytes: int | None = None,
+    disk_bytes: int | None = None,
+) -> list[str]:
+    """Why this machine should not start `spec` (empty when it may).
+
+    Parameters
+    ----------
+    spec : RunSpec
+        A validated DEM run spec.
+    out_path : path, optional
+        Where the result goes (for the disk check); default ``spec.output.path``.
+    memory_bytes, disk_bytes : int, optional
+        The machine's memory and free disk space; default: measured here.
+    """
+    out_path = out_path or spec.output.path
+    memory_bytes = machine_memory_bytes() if memory_bytes is None else memory_bytes
+    disk_bytes = free_disk_bytes(out_path) if disk_bytes is None else disk_bytes
+    try:
+        d = derive(spec)
+        n = float(d.n_grains)
+        cost = float(d.grain_steps)
+        wall = float(d.est_wall_seconds)
+        n_samples = d.simulated_time / max(spec.output.interval, d.dt) + 1.0
+        n_bins = spec.layer.height / (spec.output.bin_height * spec.grains.diameter.mean) + 2.0
+        result_bytes = n_samples * n_bins * BYTES_PER_SAMPLE_BIN
+    except (OverflowError, ValueError, ZeroDivisionError) as exc:
+        return [f"The run's cost cannot be estimated ({exc}); check `layer`, `grains` and `time`."]
+    out = []
+    if not math.isfinite(wall) or wall > MAX_WALL_SECONDS:
+        out.append(
+            f"Estimated cost {cost:.3g} grain-steps ({n:.3g} grains x {d.steps:.3g} steps of "
+            f"dt = {d.dt:.3g} s over {d.simulated_time:.4g} s) is about {_duration(wall)} at "
+            f"the assumed {ASSUMED_THROUGHPUT:.3g} grain-steps/s, over the "
+            f"{_duration(MAX_WALL_SECONDS)} limit; shorten `shaking`, shrink `layer.width`/"
+            "`layer.height`, or raise `time.dt_factor` / `contact.softening`."
+        )
+    need = n * BYTES_PER_GRAIN
+    if memory_bytes is not None and need > MAX_MEMORY_FRACTION * memory_bytes:
+        out.append(
+            f"Estimated memory {need / 1e9:.3g} GB ({n:.3g} grains x {BYTES_PER_GRAIN} bytes) "
+            f"exceeds {MAX_MEMORY_FRACTION:.0%} of this machine's {memory_bytes / 1e9:.3g} GB; "
+            "shrink `layer.width`/`layer.height` or enlarge `grains.diameter`."
+        )
+    if disk_bytes is not None and result_bytes > MAX_DISK_FRACTION * disk_bytes:
+        out.append(
+            f"Estimated result file {result_bytes / 1e9:.3g} GB ({n_samples:.3g} samples x "
+            f"{n_bins:.3g} sub-layers) exceeds {MAX_DISK_FRACTION:.0%} of the "
+            f"{disk_bytes / 1e9:.3g} GB free at {out_path}; raise `output.interval` or "
+            "`output.bin_height`."
+        )
+    return out
+
+
+def check_resources(spec: RunSpec, out_path: str | Path | None = None) -> None:
+    """Refuse (LiqsimError, with the estimates) a run this machine cannot carry.
+
+    Raises
+    ------
+    LiqsimError
+        When `resource_problems` finds any; the message suggests ``--force``.
+    """
+    problems = resource_problems(spec, out_path)
+    if problems:
+        raise LiqsimError(
+            " ".join(problems) + " Pass --force to run anyway (the estimates are rough)."
+        )

@@ -105,7 +105,7 @@ class Fluid(Section):
     scheme: Literal["backward_euler", "crank_nicolson", "explicit", "quasi_static"] = (
         "backward_euler"
     )
-    linear_solver: str = "splu"
+    linear_solver: str = "cholesky_banded"
     update_interval: Literal["auto"] | Annotated[int, Field(ge=1)] = "auto"
     allow_unstable: bool = False
 

@@ -25,8 +25,18 @@ COORDINATES = (
 
 VARIABLES = (
     # (time, z): horizontally averaged depth-time fields
-    Variable("u_sx", ("time", "z"), "m s-1", "sub-layer mean horizontal grain velocity over the output interval"),
-    Variable("u_sz", ("time", "z"), "m s-1", "sub-layer mean vertical grain velocity over the output interval"),
+    Variable(
+        "u_sx",
+        ("time", "z"),
+        "m s-1",
+        "sub-layer mean horizontal grain velocity over the output interval",
+    ),
+    Variable(
+        "u_sz",
+        ("time", "z"),
+        "m s-1",
+        "sub-layer mean vertical grain velocity over the output interval",
+    ),
     Variable(
         "porosity", ("time", "z"), "1", "sub-layer porosity (3D, monolayer of one mean diameter)"
     ),
