@@ -378,8 +378,9 @@ class Model:
         )
         if self.fluid is not None:
             pressure, gradient = self.fluid.profiles(centres)
+            drained = self.fluid.drained_velocity(centres)
         else:
-            pressure, gradient = np.zeros(n_bins), np.zeros(n_bins)
+            pressure, gradient, drained = np.zeros(n_bins), np.zeros(n_bins), np.zeros(n_bins)
         v_mobile = s.volume[: s.n_mobile].sum() + 0.5 * s.volume[s.n_mobile :].sum()
         mean_porosity = 1.0 - v_mobile / (area * surface) if surface > 0 else 1.0
         out = {
@@ -391,6 +392,7 @@ class Model:
             "grain_count": count,
             "pressure": pressure,
             "pressure_gradient": gradient,
+            "drained_velocity": drained,
             "wall_x": self.wall_x,
             "wall_u": self.wall_u,
             "mean_porosity": mean_porosity,

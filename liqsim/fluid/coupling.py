@@ -81,6 +81,7 @@ class FluidCoupling:
             raise ValueError(f"alpha must be positive, got {alpha!r}")
         self.grid = grid
         self.alpha = float(alpha)
+        self.viscosity = float(viscosity)
         self.r2_default = None if r2_default is None else float(r2_default)
         self.porosity_min = float(porosity_min)
         self.porosity_max = float(porosity_max)
@@ -268,6 +269,25 @@ class FluidCoupling:
         p[above] = 0.0
         dp[above] = 0.0
         return p, dp
+
+    def drained_velocity(self, z_centres: np.ndarray) -> np.ndarray:
+        """Horizontally averaged ⟨κ ∂P'/∂z⟩/η (m/s) at the heights ``z_centres``.
+
+        Evaluated on the vertical grid faces with the solver's harmonic-mean face
+        permeability, then interpolated linearly. With no net volume flux through a
+        horizontal plane (impermeable base), Darcy's law φ(u_f − u_s) = −(κ/η)∇P' gives
+        u_sz = ⟨κ ∂P'/∂z⟩/η: the solid velocity the drained relation predicts (PHYSICS.md §4).
+        """
+        k = self.permeability
+        kf = 2.0 * k[1:] * k[:-1] / (k[1:] + k[:-1])
+        grad = np.diff(self.pressure, axis=0) / self.grid.dz
+        flux = (kf * grad).mean(axis=1) / self.viscosity
+        zn = self.grid.z_nodes
+        zf = 0.5 * (zn[1:] + zn[:-1])
+        zc = np.asarray(z_centres, dtype=np.float64)
+        out = np.interp(zc, zf, flux)
+        out[zc > self.grid.water_level] = 0.0
+        return out
 
     def stable_dt_explicit(self) -> float:
         """Forward-Euler stability bound for the current coefficients (s)."""

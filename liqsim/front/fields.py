@@ -176,6 +176,8 @@ def sample_fields(
         "porosity": porosity,
         "pressure": p_centres,
         "pressure_gradient": np.diff(p_edges, axis=1) / grid.dz,
+        # the theory obeys the drained relation u_sz = (κ0/η) ∂P'/∂z by construction
+        "drained_velocity": u_sz,
         "shear_stress": np.zeros((nt, n)),
         "normal_stress": sigma_eff,
         "grain_count": count,

@@ -43,6 +43,12 @@ VARIABLES = (
     Variable("pressure", ("time", "z"), "Pa", "dynamic pore pressure P' (sub-layer mean)"),
     Variable("pressure_gradient", ("time", "z"), "Pa m-1", "vertical gradient of P' (dP'/dz)"),
     Variable(
+        "drained_velocity",
+        ("time", "z"),
+        "m s-1",
+        "<kappa dP'/dz>/eta: the solid velocity Darcy's law predicts with no net flux",
+    ),
+    Variable(
         "shear_stress",
         ("time", "z"),
         "Pa",
