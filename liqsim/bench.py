@@ -13,16 +13,19 @@ import time as wallclock
 from dataclasses import dataclass
 
 import numba
+import numpy as np
 
 from liqsim.config import build_spec
 from liqsim.config.schema import RunSpec
 from liqsim.grains.packing import (
     cache_dir,
+    fill_fluid,
     kinetic_energy_tolerance,
     load_or_prepare,
     packing_key,
     settle,
 )
+from liqsim.grains.state import GrainState
 from liqsim.model import Model
 from liqsim.output.packing_io import read_packing, write_packing
 
@@ -112,8 +115,16 @@ def bench(
         Override the layer width (the scaling study widens the layer).
     """
     spec = scene_spec(scene, mode, width)
-    state = prepared_state(spec)
+    r = time_steps(spec, prepared_state(spec), steps, warmup)
+    r.scene = scene
+    return r
+
+
+def time_steps(spec: RunSpec, state: GrainState, steps: int, warmup: int) -> BenchResult:
+    """Fill fluid (hpp/dpp), shake `warmup` steps, then time `steps` steps."""
     model = Model(spec, state)
+    if model.mode != "dry":
+        fill_fluid(model, spec)
     model.set_event(spec.shaking[0])
     model.advance(warmup)
     model.reset_timers()
@@ -123,8 +134,8 @@ def bench(
     n = state.n_mobile
     contacts = float((model._fn > 0).sum()) / n
     return BenchResult(
-        scene=scene,
-        mode=mode,
+        scene=spec.name,
+        mode=model.mode,
         n_grains=n,
         steps=steps,
         threads=numba.get_num_threads(),
@@ -138,14 +149,42 @@ def bench(
     )
 
 
+def tile(state: GrainState, copies: int) -> GrainState:
+    """A periodic packing repeated `copies` times along x: again a valid periodic packing."""
+    n, w = state.n_mobile, state.width
+    wall = slice(n, state.n_total)
+    offs = w * np.arange(copies)
+    x = (state.x[:n][None, :] + offs[:, None]).ravel()
+    wall_x = (state.wall_x0[None, :] + offs[:, None]).ravel()
+    new = GrainState.new(
+        x, np.tile(state.z[:n], copies), np.tile(state.r[:n], copies), wall_x,
+        np.tile(state.r[wall], copies), w * copies, state.density,
+    )  # fmt: skip
+    for name in ("vx", "vz", "w"):
+        getattr(new, name)[: n * copies] = np.tile(getattr(state, name)[:n], copies)
+    return new
+
+
 def scaling_study(mode: str = "hpp", steps: int = 2000, counts=(1e3, 1e4, 1e5)) -> list:
-    """Benchmark layers of scene A's height widened to hold about `counts` grains."""
+    """Cost per grain-step against N: scene A's packing cut or tiled to about `counts` grains.
+
+    Below scene A's size the layer is prepared at the smaller width; above it, the settled
+    scene A packing is tiled along x (exact for a periodic layer), so no large preparation
+    is needed.
+    """
     results = []
     w0, _ = SCENES["scene_a"]
-    n0 = 2200.0  # grains in scene A's 0.8 m
+    base = prepared_state(scene_spec("scene_a", mode))
+    n0 = base.n_mobile
     for n in counts:
-        width = w0 * n / n0
-        r = bench("scene_a", mode, steps=steps, warmup=200, width=width)
-        r.scene = f"scene_a@{width:.3g}m"
+        copies = int(round(n / n0))
+        if copies >= 1:
+            state = tile(base, copies)
+            spec = scene_spec("scene_a", mode, width=w0 * copies)
+        else:
+            spec = scene_spec("scene_a", mode, width=w0 * n / n0)
+            state = prepared_state(spec)
+        r = time_steps(spec, state, steps, warmup=200)
+        r.scene = f"scene_a@{spec.layer.width:.3g}m"
         results.append(r)
     return results

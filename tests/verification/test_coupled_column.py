@@ -1,0 +1,91 @@
+"""Coupled dpp column compacting at Γ = 0.25: the drained relation and terminal settling.
+
+A 20 cm wide, 10 cm high column (soft contacts, k_n = 1e5 N/m) shaken at Γ = 0.25
+(A = 0.431 mm, 12 Hz, the 2020 paper's small amplitude), κ0 = 6.1e-11 m², De ≈ 8e-4.
+PHYSICS.md §4: in the drained limit the grains settle at u_sz = (κ0/η) ∂P'/∂z, and where
+the layer is liquefied (P' ≈ σ0) at the terminal velocity u_szC.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from conftest import tiny_spec_dict
+
+from liqsim.config import build_spec
+from liqsim.simulation import run
+
+GAMMA, A = 0.25, 4.31e-4
+
+
+@pytest.fixture(scope="module")
+def column(tmp_path_factory):
+    freq = math.sqrt(GAMMA * 9.81 / A) / (2 * math.pi)
+    path = tmp_path_factory.mktemp("dpp") / "column.nc"
+    spec = build_spec(tiny_spec_dict(
+        layer={"width": 0.2, "height": 0.1, "preparation": {"gamma": 0.12}},
+        fluid={"mode": "dpp", "permeability": 6.1e-11},
+        shaking=[{"waveform": "one_minus_cos", "amplitude": A, "frequency": freq,
+                  "duration": 3.0}],
+        output={"path": str(path), "interval": 0.01},
+    ))  # fmt: skip
+    return xr.open_dataset(run(spec, quiet=True))
+
+
+def _interior(ds):
+    """Sub-layers fully inside the layer, above the lowest one (wall structure)."""
+    H = ds.attrs["layer_height"]
+    half = 0.5 * float(ds.z[1] - ds.z[0])
+    return ((ds.z > ds.z[0]) & (ds.z + half < H)).values
+
+
+def test_drained_relation(column):
+    ds = column
+    k0, eta = ds.attrs["kappa0"], 1e-3
+    inside = _interior(ds)
+    assert inside.sum() >= 3
+    # 0.3 s running means (the papers' smoothing), after the first half second of shaking
+    w = ds.rolling(time=30, center=True).mean().sel(time=slice(0.5, 2.85))
+    u = w.u_sz.values[:, inside].ravel()
+    predicted = (k0 / eta * w.pressure_gradient).values[:, inside].ravel()
+    slope = float((u * predicted).sum() / (predicted * predicted).sum())
+    print(f"drained relation: slope {slope:.3f}")
+    assert slope == pytest.approx(1.0, abs=0.10)
+    # the same with the grid's own face permeability (mass conservation, no κ0 assumption)
+    drained = w.drained_velocity.values[:, inside].ravel()
+    ratio = float(u.sum() / drained.sum())
+    print(f"u_sz / <κ ∂P'/∂z>/η: {ratio:.3f}")
+    assert ratio == pytest.approx(1.0, abs=0.15)
+
+
+def test_liquefied_zone_settles_at_terminal_velocity(column):
+    # liquefied: P' ≈ σ0, i.e. the 0.3 s running mean of P'/σ0 within 10% of 1, point by
+    # point in (time, depth); there the grains should settle at u_terminal
+    ds = column
+    ut = ds.attrs["u_terminal"]
+    w = ds.rolling(time=30, center=True).mean()
+    ratio = (w.pressure / ds.sigma0).values
+    liquefied = (ratio >= 0.9) & _interior(ds)[None, :]
+    assert liquefied.sum() >= 100, "the column did not liquefy"
+    settling = float(-w.u_sz.values[liquefied].mean())
+    print(f"liquefied samples {liquefied.sum()}, settling / u_terminal {settling / ut:.3f}")
+    assert settling == pytest.approx(ut, rel=0.15)
+
+
+def test_pressures_bounded_and_attributes(column):
+    ds = column
+    assert np.isfinite(ds.pressure).all()
+    # P' never far above the lithostatic excess σ0 (the most the skeleton can shed)
+    assert float(ds.pressure.max()) < 1.5 * float(ds.sigma0.max())
+    a = ds.attrs
+    phi0, k0 = a["phi0"], a["kappa0"]
+    assert k0 == pytest.approx(6.1e-11)
+    assert a["u_terminal"] == pytest.approx(k0 / 1e-3 * (1 - phi0) * 1640 * 9.81, rel=1e-9)
+    f = math.sqrt(GAMMA * 9.81 / A) / (2 * math.pi)
+    de = a["layer_height"] * 20 * 0.01 * 4.5e-10 * 1e-3 * phi0 * f / k0
+    assert a["deborah"] == pytest.approx(de, rel=1e-9)
+    assert a["deborah"] < 1e-2  # drained
+    assert a["completed"] == 1
