@@ -21,6 +21,7 @@ from conftest import tiny_spec_dict  # noqa: E402
 
 from liqsim.config import build_spec  # noqa: E402
 from liqsim.config.derived import time_step  # noqa: E402
+from liqsim.errors import LiqsimError  # noqa: E402
 from liqsim.model import coupling_interval  # noqa: E402
 from liqsim.simulation import Simulation  # noqa: E402
 
@@ -47,7 +48,11 @@ def main() -> None:
         spec = spec_for(k, out / f"k{k}.nc")
         sim = Simulation(spec, quiet=True)
         t0 = time.perf_counter()
-        sim.run()
+        try:
+            sim.run()
+        except LiqsimError as exc:  # an unstable cadence is a result too
+            print(f"| {k} | unstable: {str(exc)[:80]}... |")
+            continue
         wall = time.perf_counter() - t0
         ds = xr.open_dataset(out / f"k{k}.nc")
         w = ds.rolling(time=30, center=True).mean().sel(time=slice(0.5, 1.85))
