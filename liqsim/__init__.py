@@ -1,6 +1,12 @@
 """liqsim: grain-scale simulation of drained, earthquake-induced soil liquefaction."""
 
+import os
 from importlib.metadata import PackageNotFoundError, version
+
+# The pressure solve makes small BLAS calls between DEM kernel calls; idle OpenBLAS worker
+# threads then spin-wait and steal the cores numba's threads need (scene A dpp ran 5x
+# slower, docs/performance.md). One BLAS thread costs the small solves nothing.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 try:
     __version__ = version("liqsim")

@@ -129,7 +129,12 @@ class Model:
 
     def _setup_fluid(self) -> None:
         """Pore-pressure grid up to the water level, coupled every `update_interval` steps."""
+        from threadpoolctl import threadpool_limits
+
         from liqsim.fluid import FluidCoupling, make_grid
+
+        # numpy may have been imported before liqsim set OPENBLAS_NUM_THREADS (notebooks)
+        threadpool_limits(limits=1, user_api="blas")
 
         spec = self.spec
         s = self.state
