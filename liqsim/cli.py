@@ -233,6 +233,42 @@ def bench(
         json_path.write_text(json.dumps(out[0] if len(out) == 1 else out, indent=2))
 
 
+@app.command()
+@user_errors
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(help="Sweep spec (YAML), see docs/sweeps.md.")],
+    workers: Annotated[
+        int | None,
+        typer.Option("--workers", min=1, help="Local worker processes (default 1)."),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Dask distributed scheduler address (tcp://...)."),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Skip cases whose result file is complete.")
+    ] = False,
+):
+    """Run every case of a sweep spec and write one result file per case plus summary.csv."""
+    from liqsim.sweep import run_sweep
+
+    result = run_sweep(
+        sweep_file,
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        progress=lambda m: typer.echo(m, err=True),
+    )
+    n = len(result.rows)
+    typer.echo(
+        f"{result.summary_path}: {n} case(s), {len(result.ran)} run, "
+        f"{len(result.skipped)} skipped (complete), {len(result.failed)} failed"
+    )
+    if result.failed:
+        typer.echo(f"failed: {', '.join(result.failed)} (errors in summary.csv)", err=True)
+        raise typer.Exit(1)
+
+
 def entry() -> None:  # pragma: no cover - console entry for `python -m liqsim`
     app()
 

@@ -460,6 +460,7 @@ class Model:
         Plain attributes this model has but the checkpointed one had not (e.g. made by a
         later sample) are removed, so the two models agree attribute by attribute.
         """
+
         def copied(tree: dict) -> dict:
             return {k: (np.array(v) if isinstance(v, np.ndarray) else v) for k, v in tree.items()}
 

@@ -38,6 +38,7 @@ from liqsim.grains.state import GrainState
 from liqsim.model import Model
 from liqsim.output.checkpoint import (
     checkpoint_path,
+    peek_checkpoint,
     read_checkpoint,
     stale_temporaries,
     write_checkpoint,
@@ -54,6 +55,9 @@ OVERLAP_LIMIT = 0.5
 FLUSH_SAMPLES = 50
 # spec keys that may change between an interrupted run and its resumption
 RESUME_MAY_DIFFER = ("output.checkpoint_interval",)
+# linear solvers with state outside `FluidCoupling.state()` (a lagged preconditioner): a
+# resumed dpp run agrees with a straight one to the solver tolerance, not bit for bit
+NOT_BIT_EXACT_SOLVERS = ("cg_lagged_lu",)
 
 
 @dataclass
@@ -359,6 +363,12 @@ class Simulation:
         # the result's working copy: the checkpointed samples, taken from the published file
         n = int(ckpt["samples_written"])
         times, block = read_samples(self.out_path, n)
+        if n and times[-1] != ckpt["last_time"]:
+            raise LiqsimError(
+                f"Cannot resume from `{self.checkpoint_path}`: the result file "
+                f"`{self.out_path}` does not belong to it (sample {n} is at t = {times[-1]!r} "
+                f"s, the checkpoint at {ckpt['last_time']!r} s). Start over without --resume."
+            )
         self.writer = ResultWriter(self.out_path, setup["z"], setup["sigma0"], self.attrs)
         self.writer.append_block(times, block)
         self._times, self._rows = [], []
@@ -367,6 +377,13 @@ class Simulation:
             f"resuming {self.out_path} from {self.checkpoint_path}: t = {self.model.t:.6g} s, "
             f"event {self.event_index}, {n} samples"
         )
+        fluid = self.spec.fluid
+        if self.model.fluid is not None and fluid.linear_solver in NOT_BIT_EXACT_SOLVERS:
+            self.say(
+                f"note: fluid.linear_solver = {fluid.linear_solver} keeps a lagged "
+                "preconditioner that checkpoints do not hold; the resumed run agrees with an "
+                "uninterrupted one to the solver tolerance, not bit for bit"
+            )
 
     def _start_fresh(self) -> None:
         """A new run replaces any earlier result and checkpoint at this path."""
@@ -418,16 +435,18 @@ class Simulation:
         spec = self.spec
         # inputs are read before anything is written
         records = [
-            load_record(ev.file, ev.scale)
+            load_record(ev.file, ev.scale, key=f"shaking.{k}.file")
             if isinstance(ev, ShakeEvent) and ev.waveform == "record"
             else None
-            for ev in spec.shaking
+            for k, ev in enumerate(spec.shaking)
         ]
         self.record_digests = _record_digests(records)
         ckpt = None
         threads_before = numba.get_num_threads()
         if self.resume:
-            if not self.checkpoint_path.is_file() and result_is_complete(spec, self.out_path):
+            if result_is_complete(spec, self.out_path):
+                # a finished run killed before it removed its checkpoint leaves one behind
+                self.checkpoint_path.unlink(missing_ok=True)
                 self.say(f"{self.out_path} is already complete; nothing to resume")
                 return self.out_path
             ckpt = self._read_resumable(records)
@@ -598,17 +617,10 @@ def result_is_complete(spec: RunSpec, out_path: str | Path) -> bool:
 def resumable_checkpoint(spec: RunSpec, out_path: str | Path) -> Path | None:
     """The checkpoint beside `out_path` if it belongs to this spec (so `--resume` would use it)."""
     p = checkpoint_path(out_path)
-    if not p.is_file():
+    attrs = peek_checkpoint(p) if p.is_file() else None
+    if attrs is None or "spec" not in attrs:
         return None
-    try:
-        import h5py
-
-        with h5py.File(p, "r") as f:
-            saved = f.attrs["spec"]
-    except (OSError, KeyError):
-        return None
-    saved = saved.decode() if isinstance(saved, bytes) else str(saved)
-    return None if spec_differences(saved, spec_to_yaml(spec)) else p
+    return None if spec_differences(str(attrs["spec"]), spec_to_yaml(spec)) else p
 
 
 def _record_digests(records: list) -> list[str | None]:

@@ -5,9 +5,24 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import warnings
 from pathlib import Path
 
-from liqsim.config.derived import ASSUMED_THROUGHPUT, Derived, derive
+import numpy as np
+
+from liqsim.config.derived import (
+    ASSUMED_THROUGHPUT,
+    NOMINAL_PHI0,
+    Derived,
+    collision_time,
+    contact_damping,
+    contact_stiffness,
+    derive,
+    estimated_grains,
+    kappa0_alpha,
+    sphere_mass,
+    time_step,
+)
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
 
@@ -141,3 +156,91 @@ def check_resources(spec: RunSpec, out_path: str | Path | None = None) -> None:
         raise LiqsimError(
             " ".join(problems) + " Pass --force to run anyway (the estimates are rough)."
         )
+
+
+# --- numbers that validate one by one but not together --------------------------------
+# the spec keys each derived quantity is computed from (for messages)
+DERIVED_KEYS = {
+    "t_col": "`grains.diameter`, `grains.density`, `contact.kn`, `contact.softening`",
+    "dt": "`time.dt`, `time.dt_factor` (and t_col's `grains.diameter`, `contact.kn`)",
+    "damping": "`contact.damping`, `contact.restitution`, `contact.kn`, `grains.diameter`, "
+    "`grains.density`",
+    "n_grains": "`layer.width`, `layer.height`, `grains.diameter`",
+    "kappa0": "`fluid.permeability`, `fluid.alpha`, `grains.diameter`",
+    "alpha": "`fluid.permeability`, `fluid.alpha`, `grains.diameter`",
+    "u_terminal": "`fluid.permeability`, `fluid.viscosity`, `fluid.density`, `grains.density`",
+    "diffusivity": "`fluid.permeability`, `fluid.compressibility`, `fluid.viscosity`",
+    "explicit_dt_limit": "`fluid.grid_spacing`, `fluid.compressibility`, `fluid.permeability`",
+    "simulated_time": "`shaking` (durations and rests)",
+    "steps": "`shaking` durations and `time.dt`/`time.dt_factor`",
+    "grain_steps": "`shaking`, `time`, `layer.width`, `layer.height`",
+    "est_wall_seconds": "`shaking`, `time`, `layer.width`, `layer.height`",
+}
+# derived quantities that may legitimately be infinite (an over-damped contact never ends)
+MAY_BE_INFINITE = ("contact_duration",)
+# derived quantities a run divides by or allocates with
+MUST_BE_POSITIVE = ("t_col", "dt", "n_grains", "kappa0", "alpha", "diffusivity",
+                    "explicit_dt_limit")  # fmt: skip
+
+
+def derived_problems(spec: RunSpec) -> str | None:
+    """Why the spec's numbers, each valid alone, give no usable derived quantity, or None.
+
+    Absurd magnitudes (1e300 m wide, 5e-324 Pa⁻¹ compressible, a grain-size spread of
+    1e300 m) pass the per-key checks but overflow, underflow or lose all precision in the
+    time step, grain count, damping or pressure diffusivity. The message names the
+    quantity and the keys it comes from.
+    """
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)  # the message says what went wrong
+        return _derived_problems(spec)
+
+
+def _derived_problems(spec: RunSpec) -> str | None:
+    from liqsim.grains.distribution import diameter_moment, diameter_range
+
+    try:
+        d_range = diameter_range(spec.grains.diameter)
+        moments = [diameter_moment(spec.grains.diameter, k) for k in (2, 3)]
+    except (ArithmeticError, ValueError, TypeError) as exc:
+        return f"The grain sizes of `grains.diameter` cannot be evaluated ({exc})."
+    if not all(math.isfinite(m) and m > 0 for m in [*d_range, *moments]):
+        return (
+            "The grain-size distribution `grains.diameter` has no finite positive moments "
+            "(check `std`, `min` and `max` against `mean`)."
+        )
+    pieces = {
+        "t_col": lambda: collision_time(
+            sphere_mass(d_range[0], spec.grains.density), contact_stiffness(spec)[0]
+        ),
+        "dt": lambda: time_step(spec),
+        "damping": lambda: contact_damping(spec),
+        "n_grains": lambda: estimated_grains(spec),
+        "kappa0": lambda: kappa0_alpha(spec, NOMINAL_PHI0)[0],
+    }
+    for name, piece in pieces.items():
+        try:
+            value = float(piece())
+        except (ArithmeticError, ValueError, TypeError) as exc:
+            return f"The derived {name} cannot be computed ({exc}); check {DERIVED_KEYS[name]}."
+        if not math.isfinite(value) or (name in MUST_BE_POSITIVE and value <= 0):
+            return f"The derived {name} is {value!r}; check {DERIVED_KEYS[name]}."
+    try:
+        d = derive(spec)
+    except (ArithmeticError, ValueError, TypeError) as exc:
+        return (
+            f"The spec's numbers cannot be combined ({type(exc).__name__}: {exc}); check the "
+            "magnitudes of `fluid`, `time` and `shaking`."
+        )
+    bad = []
+    for name, value in d.as_dict().items():
+        if value is None or name in MAY_BE_INFINITE:
+            continue
+        if not math.isfinite(value) or (name in MUST_BE_POSITIVE and value <= 0):
+            bad.append(name)
+    if not bad:
+        return None
+    shown = "; ".join(
+        f"{n} = {getattr(d, n)!r} (from {DERIVED_KEYS.get(n, 'the spec')})" for n in bad
+    )
+    return f"The spec's numbers give unusable derived quantities: {shown}."

@@ -156,9 +156,15 @@ def build_spec(data: dict[str, Any], overrides: list[str] | None = None) -> RunS
         key, value = parse_override(item)
         data = apply_override(data, key, value)
     try:
-        return RunSpec.model_validate(data)
+        spec = RunSpec.model_validate(data)
     except ValidationError as exc:
         raise LiqsimError(format_validation_error(exc, data)) from None
+    from liqsim.config.checks import derived_problems  # checks -> derived -> schema
+
+    problem = derived_problems(spec)
+    if problem is not None:
+        raise LiqsimError(problem)
+    return spec
 
 
 def load_spec(path: str | Path, overrides: list[str] | None = None) -> RunSpec:

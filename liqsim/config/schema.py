@@ -76,7 +76,8 @@ class Contact(Section):
     kn: PositiveFloat = 1.0e8
     kt: NonNegFloat = 2.64e8
     damping: NonNegFloat | None = 2.16e5
-    restitution: Annotated[float, Field(gt=0, le=1)] | None = None
+    # the clamped linear law cannot rebound less than e^-2 = 0.135 (critical damping)
+    restitution: Annotated[float, Field(ge=0.14, le=1)] | None = None
     friction: NonNegFloat = 0.5
     # fidelity knob: k_n and k_t are multiplied by `softening` and γ by sqrt(softening),
     # which keeps the restitution (a function of γ/sqrt(k_n/m_eff)) and allows a time step
@@ -91,6 +92,12 @@ class Contact(Section):
                 raise ValueError("give either `damping` or `restitution`, not both")
             data = {**data, "damping": None}
         return data
+
+    @model_validator(mode="after")
+    def _some_damping(self) -> Contact:
+        if self.damping is None and self.restitution is None:
+            raise ValueError("give `damping` (1/s, on m_eff) or `restitution`")
+        return self
 
 
 class Fluid(Section):

@@ -189,6 +189,17 @@ def write_checkpoint(path: str | Path, tree: dict[str, Any], attrs: dict[str, An
         write_tree(f, {**attrs, **tree})
 
 
+def peek_checkpoint(path: str | Path) -> dict[str, Any] | None:
+    """The root attributes of a checkpoint (cheap: no arrays read), or None if unreadable."""
+    try:
+        with h5py.File(path, "r") as f:
+            if _plain(f.attrs.get("format")) != FORMAT:
+                return None
+            return {k: _plain(v) for k, v in f.attrs.items()}
+    except (OSError, KeyError, ValueError):
+        return None
+
+
 def read_checkpoint(path: str | Path) -> dict[str, Any]:
     """Read a checkpoint written by `write_checkpoint`.
 
@@ -199,7 +210,10 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
     """
     p = Path(path)
     if not p.is_file():
-        raise LiqsimError(f"No checkpoint to resume from: `{p}` does not exist.")
+        raise LiqsimError(
+            f"No checkpoint to resume from: `{p}` does not exist (run without --resume to "
+            "start the run)."
+        )
     try:
         with h5py.File(p, "r") as f:
             fmt = _plain(f.attrs.get("format"))

@@ -1,0 +1,150 @@
+"""Interrupt a run at sample boundaries and resume it: the result equals a straight run's.
+
+In-process runs of the tiny scene (hpp and dpp) over a three-event schedule; the
+interruption is a real SIGINT sent by a callback after a given number of samples, so the
+signal handler, the checkpoint, the published partial file and the resume are all the
+production paths. The depth-time fields must agree bit for bit.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+
+import netCDF4
+import numba
+import numpy as np
+import pytest
+import scipy
+import xarray as xr
+from conftest import tiny_spec_dict
+
+from liqsim import __version__
+from liqsim.config import build_spec
+from liqsim.errors import LiqsimError
+from liqsim.output.variables import VARIABLES
+from liqsim.simulation import Callback, Interrupted, Simulation
+
+# an `until` event (its FrontStop history is checkpointed), a rest, a second shaking;
+# 1189 steps per sample, so the fluid cadence (5 steps in dpp) is mid-way at checkpoints
+SCHEDULE = [
+    {"waveform": "one_minus_cos", "amplitude": 4.31e-3, "frequency": 3.8, "duration": 0.05,
+     "until": {"front_height": 0.95}},
+    {"rest": 0.02},
+    {"waveform": "sine", "amplitude": 2.0e-3, "frequency": 5.0, "duration": 0.03},
+]  # fmt: skip
+# interruptions (samples recorded so far, the t = 0 sample included): 3 is inside event 0,
+# 6 its last sample (event boundary), 8 the last sample of the rest
+STOPS = {"hpp": [3, 6, 8], "dpp": [4, 6]}
+# attributes that legitimately differ between two runs of the same spec
+RUN_DEPENDENT = {"wall_seconds", "packing"}
+
+
+def _spec(mode: str, checkpoint_interval: float = 300.0):
+    d = tiny_spec_dict(
+        fluid={"mode": mode, "permeability": 6.1e-11},
+        shaking=SCHEDULE,
+        output={"interval": 0.01, "checkpoint_interval": checkpoint_interval},
+    )
+    return build_spec(d)
+
+
+def _signal_after(n_samples: int, signum: int = signal.SIGINT) -> Callback:
+    def send(sim: Simulation) -> None:
+        if sim.n_samples == n_samples:
+            os.kill(os.getpid(), signum)
+
+    return Callback("test-signal", send)
+
+
+def _fields(path) -> dict[str, np.ndarray]:
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_mask(False)
+        out = {name: np.array(nc[name][:]) for name in ("time", "z")}
+        out.update({v.name: np.array(nc[v.name][:]) for v in VARIABLES})
+        out["attrs"] = {k: nc.getncattr(k) for k in nc.ncattrs()}
+    return out
+
+
+def assert_same_result(a: dict, b: dict) -> None:
+    for name in a:
+        if name != "attrs":
+            np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+    assert set(a["attrs"]) == set(b["attrs"])
+    for key, value in a["attrs"].items():
+        if key not in RUN_DEPENDENT:
+            np.testing.assert_array_equal(value, b["attrs"][key], err_msg=key)
+
+
+@pytest.fixture(scope="module", params=["hpp", "dpp"])
+def straight(request, tmp_path_factory):
+    """An uninterrupted run: (mode, its result fields)."""
+    mode = request.param
+    out = tmp_path_factory.mktemp(f"straight-{mode}") / "straight.nc"
+    Simulation(_spec(mode), out, quiet=True).run()
+    return mode, _fields(out)
+
+
+def test_interrupted_and_resumed_equals_straight(straight, tmp_path):
+    mode, reference = straight
+    out = tmp_path / "resumed.nc"
+    ckpt = tmp_path / "resumed.ckpt.h5"
+    handler = signal.getsignal(signal.SIGINT)
+    for k, at in enumerate(STOPS[mode]):
+        # the checkpoint interval may change on resume; nothing else may
+        sim = Simulation(_spec(mode, 300.0 + k), out, quiet=True, resume=k > 0)
+        sim.add_callback(_signal_after(at))
+        with pytest.raises(Interrupted) as info:
+            sim.run()
+        assert info.value.signum == signal.SIGINT
+        assert "--resume" in str(info.value)
+        assert signal.getsignal(signal.SIGINT) is handler  # restored after the run
+        # the partial result is readable, marked incomplete, holds the samples so far
+        partial = _fields(out)
+        assert partial["attrs"]["completed"] == 0
+        assert len(partial["time"]) == at
+        np.testing.assert_array_equal(partial["u_sz"], reference["u_sz"][:at])
+        assert ckpt.is_file() and not (tmp_path / "resumed.nc.part").exists()
+    Simulation(_spec(mode), out, quiet=True, resume=True).run()
+    result = _fields(out)
+    assert result["attrs"]["completed"] == 1
+    assert not ckpt.exists()  # a finished run removes its checkpoint
+    assert_same_result(reference, result)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["resumed.nc"]
+
+
+def test_same_spec_same_result_and_versions_recorded(straight, tmp_path):
+    mode, reference = straight
+    if mode != "hpp":
+        pytest.skip("one mode is enough")
+    out = tmp_path / "again.nc"
+    Simulation(_spec(mode), out, quiet=True).run()
+    assert_same_result(reference, _fields(out))
+    attrs = reference["attrs"]
+    assert attrs["liqsim_version"] == __version__
+    assert attrs["numba_version"] == numba.__version__
+    assert attrs["numpy_version"] == np.__version__
+    assert attrs["scipy_version"] == scipy.__version__
+    assert attrs["threads"] == numba.get_num_threads()
+
+
+def test_resume_refuses_a_changed_spec_and_a_missing_checkpoint(tmp_path):
+    out = tmp_path / "r.nc"
+    with pytest.raises(LiqsimError, match="r.ckpt.h5"):
+        Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
+    sim = Simulation(_spec("hpp"), out, quiet=True)
+    sim.add_callback(_signal_after(2, signal.SIGTERM))
+    with pytest.raises(Interrupted) as info:
+        sim.run()
+    assert info.value.signum == signal.SIGTERM
+    changed = _spec("hpp")
+    changed.shaking[2].amplitude = 3.0e-3
+    with pytest.raises(LiqsimError, match=r"r\.ckpt\.h5.*shaking\.2\.amplitude"):
+        Simulation(changed, out, quiet=True, resume=True).run()
+    # the refusal changed nothing: the checkpoint still resumes
+    xr.open_dataset(out).close()
+    Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
+    assert _fields(out)["attrs"]["completed"] == 1
+    # resuming a finished run is a no-op
+    Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
+    assert _fields(out)["attrs"]["completed"] == 1
