@@ -22,7 +22,7 @@ fluid:
 front:
   phi0: 0.40
   delta_phi: 0.004
-  # calibration: runs/scene_b/summary.csv   # instead of delta_phi: fit delta_phi(Sp)
+  # calibration: ../runs/scene_b/summary.csv   # instead of delta_phi: fit delta_phi(Sp)
   z0: 0.0
   t_i: 0.0
   grid_points: 200                # 0.4 mm bins would be 12,500 sub-layers: 200 of 2.5 cm

@@ -34,7 +34,7 @@ from liqsim.errors import LiqsimError
 SUMMARY_NAME = "summary.csv"
 # columns before the overrides and after them, then the analysis summary fields
 ID_COLUMN = "id"
-RUN_COLUMNS = ("status", "error", "result", "wall_seconds")
+RUN_COLUMNS = ("status", "error", "result", "wall_seconds", "threads")
 # analysis summary keys copied into summary.csv: the INTERFACES.md keys, then a few more
 SUMMARY_FIELDS = (
     "liquefied",
@@ -61,8 +61,6 @@ SUMMARY_FIELDS = (
     "amplitude",
     "frequency",
 )
-# spec sections a packing depends on (`liqsim.grains.packing.packing_key`)
-PACKING_SECTIONS = ("grains", "layer", "contact", "time", "seed")
 # case ids: file names that are safe on every common file system
 _ID_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 _ID_MAX = 120
@@ -187,7 +185,7 @@ def load_sweep(path: str | Path) -> Sweep:
     spec = _validate_sweep(data, path)
     folder = path.resolve().parent
     base = Path(spec.base)
-    base = base if base.is_absolute() else folder / base
+    base = (base if base.is_absolute() else folder / base).resolve()
     if not base.is_file():
         raise LiqsimError(
             f"Invalid value for `base` in sweep `{path}`: {spec.base!r}; no run spec there "
@@ -199,11 +197,18 @@ def load_sweep(path: str | Path) -> Sweep:
     except LiqsimError as exc:
         raise LiqsimError(f"The base spec `{base}` of sweep `{path}` is invalid: {exc}") from None
     out = Path(spec.out_dir) if spec.out_dir is not None else Path("runs") / path.stem
-    out_dir = out if out.is_absolute() else folder / out
+    out_dir = (out if out.is_absolute() else folder / out).resolve()
     raw = _expand(spec, path)
     keys: list[str] = []
     for _, overrides in raw:
         keys.extend(k for k in overrides if k not in keys)
+    clash = [k for k in keys if k in {ID_COLUMN, *RUN_COLUMNS, *SUMMARY_FIELDS}]
+    if clash:
+        raise LiqsimError(
+            f"Invalid override key `{clash[0]}` in sweep `{path}`: it is not a spec key (it "
+            "names a summary.csv column); keys are dotted spec paths such as `seed` or "
+            "`shaking.0.frequency`."
+        )
     cases = []
     for case_id, overrides in raw:
         case = Case(case_id, overrides, out_dir / f"{case_id}.nc")
@@ -362,13 +367,14 @@ def format_value(value: Any) -> str:
         text = "null"
     elif isinstance(value, float):
         text = repr(value)
-        text = text[:-2] if text.endswith(".0") else text
-    elif isinstance(value, int | str):
-        text = str(value)
+        return text[:-2] if text.endswith(".0") else text
+    elif isinstance(value, int):
+        return str(value)
+    elif isinstance(value, str):
+        text = value
     else:
         text = json.dumps(value, separators=(",", ":"))
-    text = _UNSAFE.sub("-", text).strip("-.") or "x"
-    return text
+    return _UNSAFE.sub("-", text).strip("-.") or "x"
 
 
 def grid_case_id(names: list[str], values: Iterable[Any]) -> str:
@@ -436,6 +442,7 @@ class CaseJob:
     threads: int | None = None
     threads_by_worker: dict[str, int] | None = None
     cache_root: str | None = None
+    resume: bool = False
 
 
 def available_cores() -> int:
@@ -502,13 +509,15 @@ def run_case(job: CaseJob) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``status`` (``ok``/``failed``), ``error``, ``wall_seconds``, ``threads`` and
+        ``status`` (``ok``/``failed``), ``error``, ``wall_seconds`` (the result file's
+        time-loop wall time), ``case_seconds`` (the whole case here), ``threads`` and
         ``summary`` (the analysis summary, or None).
     """
     t0 = wallclock.perf_counter()
     out: dict[str, Any] = {"id": job.id, "status": "failed", "error": "", "summary": None}
+    threads = None
     try:
-        out["threads"] = limit_threads(_worker_threads(job))
+        threads = limit_threads(_worker_threads(job))
         if job.cache_root and Path(job.cache_root).is_dir():
             os.environ["LIQSIM_CACHE"] = job.cache_root
         spec = RunSpec.model_validate(job.spec_data)
@@ -517,17 +526,29 @@ def run_case(job: CaseJob) -> dict[str, Any]:
 
             path = run_front(spec, job.result)
         else:
-            from liqsim.simulation import run as run_simulation
-
-            path = run_simulation(spec, job.result, quiet=True)
+            path = _run_dem(spec, Path(job.result), job.resume)
     except LiqsimError as exc:
         out["error"] = str(exc)
+    except KeyboardInterrupt:  # SIGINT/SIGTERM reached the worker: the run checkpointed
+        out["error"] = "interrupted"
     except Exception as exc:  # a crash in one case must not stop the sweep
         out["error"] = f"{type(exc).__name__}: {exc}"
     else:
         out.update(_analyse(path, write=True))
-    out["wall_seconds"] = wallclock.perf_counter() - t0
+    if out.get("threads") is None:
+        out["threads"] = threads
+    out["case_seconds"] = wallclock.perf_counter() - t0
     return out
+
+
+def _run_dem(spec: RunSpec, result: Path, resume: bool) -> Path:
+    """A DEM case; with `resume`, continue from a checkpoint of this spec if there is one."""
+    from liqsim import simulation
+
+    finder = getattr(simulation, "resumable_checkpoint", None)
+    if resume and finder is not None and finder(spec, result) is not None:
+        return simulation.run(spec, result, quiet=True, resume=True)
+    return simulation.run(spec, result, quiet=True)
 
 
 def _analyse(path: Path, write: bool) -> dict[str, Any]:
@@ -543,21 +564,29 @@ def _analyse(path: Path, write: bool) -> dict[str, Any]:
             if summary is None:
                 summary = analyze_dataset(open_result(path))
     except LiqsimError as exc:
-        return {"status": "failed", "error": f"analysis failed: {exc}", "summary": None}
+        out = {"status": "failed", "error": f"analysis failed: {exc}", "summary": None}
     except Exception as exc:
-        return {
+        out = {
             "status": "failed",
             "error": f"analysis failed: {type(exc).__name__}: {exc}",
             "summary": None,
         }
-    return {"status": "ok", "error": "", "summary": summary}
+    else:
+        out = {"status": "ok", "error": "", "summary": summary}
+    state = result_state(path) or {}
+    out["wall_seconds"] = state.get("wall_seconds")
+    out["threads"] = state.get("threads")
+    return out
 
 
 # --- result files, read only ------------------------------------------------------------------
 
 
+_STATE_ATTRS = ("completed", "config", "wall_seconds", "threads")
+
+
 def result_state(path: Path) -> dict[str, Any] | None:
-    """Global attributes `completed`, `config`, `wall_seconds` of a result file (read only).
+    """Global attributes `completed`, `config`, `wall_seconds`, `threads` (read only).
 
     Parameters
     ----------
@@ -574,8 +603,7 @@ def result_state(path: Path) -> dict[str, Any] | None:
 
     try:
         with netCDF4.Dataset(path, "r") as nc:
-            attrs = {k: nc.getncattr(k) for k in ("completed", "config", "wall_seconds")
-                     if k in nc.ncattrs()}  # fmt: skip
+            attrs = {k: nc.getncattr(k) for k in _STATE_ATTRS if k in nc.ncattrs()}
     except OSError:
         return None
     return attrs
@@ -635,6 +663,8 @@ def _diff(a: Any, b: Any, prefix: str) -> Iterable[str]:
 
 
 def _cell(value: Any) -> str:
+    if hasattr(value, "item") and callable(value.item):  # numpy scalars
+        value = value.item()
     if value is None:
         return ""
     if isinstance(value, bool):
@@ -668,6 +698,7 @@ def summary_row(sweep: Sweep, case: Case, outcome: dict[str, Any]) -> dict[str, 
     row["error"] = " ".join(str(outcome.get("error") or "").split())
     row["result"] = case.result.name if case.result.is_file() else ""
     row["wall_seconds"] = outcome.get("wall_seconds")
+    row["threads"] = outcome.get("threads")
     row.update({k: summary.get(k) for k in SUMMARY_FIELDS})
     return {k: _cell(v) for k, v in row.items()}
 
@@ -716,25 +747,36 @@ class _LocalBackend:
     """Cases on local processes (spawn), each capped at `threads` numba threads."""
 
     def __init__(self, workers: int, threads: int, cache_root: str):
-        from concurrent.futures import ProcessPoolExecutor
-        from multiprocessing import get_context
-
         self.capacity = workers
         self.threads = threads
-        self.pool = ProcessPoolExecutor(
-            max_workers=workers,
-            mp_context=get_context("spawn"),
-            initializer=_init_worker,
-            initargs=(threads, cache_root),
-        )
+        self.cache_root = cache_root
+        self.pool = self._new_pool()
         self.description = f"{workers} local worker(s) x {threads} thread(s)"
 
     def job(self, job: CaseJob) -> CaseJob:
         job.threads = self.threads
         return job
 
+    def _new_pool(self):
+        from concurrent.futures import ProcessPoolExecutor
+        from multiprocessing import get_context
+
+        return ProcessPoolExecutor(
+            max_workers=self.capacity,
+            mp_context=get_context("spawn"),
+            initializer=_init_worker,
+            initargs=(self.threads, self.cache_root),
+        )
+
     def submit(self, job: CaseJob):
-        return self.pool.submit(run_case, job)
+        from concurrent.futures.process import BrokenProcessPool
+
+        try:
+            return self.pool.submit(run_case, job)
+        except BrokenProcessPool:  # a worker died; its cases are failed rows, carry on
+            self.pool.shutdown(wait=False, cancel_futures=True)
+            self.pool = self._new_pool()
+            return self.pool.submit(run_case, job)
 
     def wait(self, futures: list) -> set:
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -742,7 +784,8 @@ class _LocalBackend:
         done, _ = wait(futures, return_when=FIRST_COMPLETED)
         return done
 
-    def close(self) -> None:
+    def close(self, running: list) -> None:
+        """Stop: cases not started are cancelled, running ones finish (or checkpoint)."""
         self.pool.shutdown(wait=True, cancel_futures=True)
 
 
@@ -798,7 +841,10 @@ class _DaskBackend:
 
         return set(wait(futures, return_when="FIRST_COMPLETED").done)
 
-    def close(self) -> None:
+    def close(self, running: list) -> None:
+        """Stop: cases still queued or running on the cluster are cancelled."""
+        if running:
+            self.client.cancel(running)
         self.client.close()
 
 
@@ -814,42 +860,39 @@ def _packing_gate(spec: RunSpec) -> str | None:
     return packing_key(spec)
 
 
+def _is_cached(key: str) -> bool:
+    """Whether the packing cache holds this key (`load_or_prepare`'s file naming)."""
+    from liqsim.grains.packing import cache_dir
+
+    return (cache_dir() / f"packing-{key}.h5").is_file()
+
+
 def _prepare_shared_packing(
     cases: list[Case], say: Callable[[str], None], failed: dict[str, str]
-) -> set[str]:
-    """Prepare the first valid case's packing here, once, before any worker starts.
+) -> str | None:
+    """Prepare (or load) the first valid case's packing here, once, before any worker starts.
 
-    A packing that cannot be prepared fails every case with that packing (same key, same
-    outcome) and the next case with another packing is tried. Returns the keys now cached.
+    A packing that cannot be prepared fails every case with the same packing key (same
+    inputs, same outcome) and the next case with another key is tried. Returns the key
+    now in the cache, or None.
     """
-    from liqsim.grains.packing import cache_dir, load_or_prepare
+    from liqsim.grains.packing import load_or_prepare
 
-    ready: set[str] = set()
-    broken: set[str] = set()
     for case in cases:
-        if case.spec is None or case.id in failed:
+        key = _packing_gate(case.spec) if case.spec is not None else None
+        if key is None or case.id in failed:
             continue
-        key = _packing_gate(case.spec)
-        if key is None or key in broken:
-            continue
-        if key in ready:
-            continue
-        if (cache_dir() / f"packing-{key}.h5").is_file():
-            ready.add(key)
-            say(f"packing {key} found in the cache ({cache_dir()})")
-            return ready
+        say(f"shared packing (key {key}) from case `{case.id}`")
         try:
-            say(f"preparing the shared packing from case `{case.id}` (key {key})")
-            load_or_prepare(case.spec, say)
+            _, info, packing = load_or_prepare(case.spec, say)
         except LiqsimError as exc:
-            broken.add(key)
             for other in cases:
                 if other.spec is not None and _packing_gate(other.spec) == key:
                     failed[other.id] = f"packing preparation failed: {exc}"
             continue
-        ready.add(key)
-        return ready
-    return ready
+        say(f"packing {packing}: {info.get('n_grains')} grains")
+        return key
+    return None
 
 
 def plan_workers(workers: int | None, n_cases: int, cores: int | None = None) -> tuple[int, int]:
@@ -894,6 +937,7 @@ def run_sweep(
     resume : bool
         Skip cases whose result file has ``completed = 1``; those files are not touched and
         their rows come from the summary stored in them (or a read-only re-analysis).
+        Other cases continue from a checkpoint of their spec where the engine offers one.
     progress : callable, optional
         Receives one line per event (packing, case finished).
 
@@ -916,6 +960,7 @@ def run_sweep(
     for case in sweep.cases:
         if case.error is not None:
             outcomes[case.id] = {"status": "failed", "error": case.error}
+            say(f"{case.id}: failed: {case.error}")
     if resume:
         for case in sweep.cases:
             if case.id in outcomes or not is_complete(case.result):
@@ -930,10 +975,12 @@ def run_sweep(
                     "kept as it is. Delete it to run the case again."
                 )
             outcome = _analyse(case.result, write=False)
-            outcome["wall_seconds"] = state.get("wall_seconds")
             outcomes[case.id] = outcome
             result.skipped.append(case.id)
+            say(f"{case.id}: {case.result.name} is complete, skipped")
     todo = [c for c in sweep.cases if c.id not in outcomes]
+    ready: set[str] = set()
+    rows: list[dict[str, str]] = []
     writer = SummaryWriter(sweep.summary_path, sweep.columns)
     try:
         for case in sweep.cases:
@@ -941,13 +988,15 @@ def run_sweep(
                 writer.append(summary_row(sweep, case, outcomes[case.id]))
         if todo:
             failed_early: dict[str, str] = {}
-            ready = _prepare_shared_packing(todo, say, failed_early)
+            shared = _prepare_shared_packing(todo, say, failed_early)
+            ready = {shared} if shared else set()
             for case_id, msg in failed_early.items():
                 outcomes[case_id] = {"status": "failed", "error": msg}
+                say(f"{case_id}: failed: {msg}")
                 writer.append(summary_row(sweep, by_id[case_id], outcomes[case_id]))
             todo = [c for c in todo if c.id not in outcomes]
         if todo:
-            _dispatch(sweep, todo, ready, workers, scheduler, say, outcomes, writer, result)
+            _dispatch(sweep, todo, ready, workers, scheduler, say, outcomes, writer, result, resume)
         rows = [summary_row(sweep, c, outcomes[c.id]) for c in sweep.cases if c.id in outcomes]
         writer.finish(rows)
     finally:
@@ -967,6 +1016,7 @@ def _dispatch(
     outcomes: dict[str, dict[str, Any]],
     writer: SummaryWriter,
     result: SweepResult,
+    resume: bool,
 ) -> None:
     """Run `todo` on a back end; a case whose packing is not cached yet runs alone until it
     has prepared that packing (the others with the same packing then reuse it)."""
@@ -994,10 +1044,15 @@ def _dispatch(
                 key = _packing_gate(case.spec)
                 if key is not None and key not in ready:
                     if key in preparing:
-                        continue
-                    preparing.add(key)
+                        continue  # another case is preparing this packing
+                    if _is_cached(key):
+                        ready.add(key)
+                    else:
+                        preparing.add(key)
                 job = backend.job(
-                    CaseJob(case.id, case.spec.model_dump(mode="json"), str(case.result))
+                    CaseJob(
+                        case.id, case.spec.model_dump(mode="json"), str(case.result), resume=resume
+                    )
                 )
                 running[backend.submit(job)] = case
                 pending.remove(case)
@@ -1016,11 +1071,11 @@ def _dispatch(
                 result.ran.append(case.id)
                 finished += 1
                 msg = outcome.get("error") or ""
-                wall = outcome.get("wall_seconds")
+                wall = outcome.get("case_seconds")
                 took = f" in {wall:.1f} s" if isinstance(wall, float) else ""
                 say(
                     f"[{finished}/{total}] {case.id}: {outcome.get('status')}{took}"
                     + (f": {msg}" if msg else "")
                 )
     finally:
-        backend.close()
+        backend.close(list(running))

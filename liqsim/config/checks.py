@@ -44,6 +44,30 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
             f"contact.damping = {d.damping:.3g} 1/s over-damps contacts at contact.kn = "
             f"{spec.contact.kn:.3g} N/m; give `contact.restitution` instead when softening."
         )
+    fl = spec.fluid
+    if fl.mode == "dpp" and fl.update_interval != "auto":
+        # the held seepage force is an explicit drag: unstable beyond ~2 τ (docs/coupling.md)
+        tau = d.kappa0 * spec.grains.density * (1 - d.phi0) / fl.viscosity
+        interval = int(fl.update_interval) * d.dt
+        if interval > tau:
+            out.append(
+                f"fluid.update_interval = {fl.update_interval} steps = {interval:.3g} s exceeds "
+                f"the drag relaxation time τ = {tau:.3g} s; coupling becomes unstable between "
+                "τ and 2τ (docs/coupling.md). Use `auto` (τ/2)."
+            )
+    if fl.mode == "dpp" and fl.scheme == "explicit" and d.dt > d.explicit_dt_limit:
+        out.append(
+            f"fluid.scheme = explicit is unstable at dt = {d.dt:.3g} s > Δx²/(4D) = "
+            f"{d.explicit_dt_limit:.3g} s; the run refuses unless `fluid.allow_unstable`."
+        )
+    window = 0.1  # m, the analysis' default depth window (AnalysisOptions.depth_window)
+    uses_front = any(getattr(getattr(ev, "until", None), "front_height", None)
+                     for ev in spec.shaking)  # fmt: skip
+    if uses_front and spec.model == "dem" and spec.layer.height < 2 * window:
+        out.append(
+            f"layer.height = {spec.layer.height} m is less than twice the front detector's "
+            f"{window} m depth window: an `until: front_height` event may never stop early."
+        )
     return out
 
 

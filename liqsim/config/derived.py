@@ -18,8 +18,9 @@ GRAVITY = 9.81
 NOMINAL_PHI0 = 0.434
 # compaction-front width in mean diameters for the Deborah number (PHYSICS.md §4)
 FRONT_WIDTH_DIAMETERS = 20.0
-# grain-steps per second assumed for cost estimates (see docs/performance.md)
-ASSUMED_THROUGHPUT = 1.0e7
+# grain-steps per second assumed for cost estimates: scene A hpp on 2 cores measured
+# 3.4e7-3.8e7 (docs/performance.md); dpp costs ~15% more at the auto cadence
+ASSUMED_THROUGHPUT = 3.0e7
 
 
 def sphere_mass(diameter: float, density: float) -> float:
@@ -197,7 +198,8 @@ def derive(
         u_terminal=terminal_velocity(spec, kappa0, phi0),
         deborah=deborah(spec, kappa0, phi0, spec.layer.height),
         diffusivity=diffusivity,
-        explicit_dt_limit=0.5 * dx * dx / diffusivity,
+        # forward Euler on the 2D grid: Δx²/(4D) (the 1D bound 0.5 Δx²/D halves in 2D)
+        explicit_dt_limit=0.25 * dx * dx / diffusivity,
         simulated_time=sim_time,
         steps=steps,
         grain_steps=grain_steps,

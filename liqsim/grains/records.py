@@ -10,6 +10,7 @@ velocity, so the wall ends at rest instead of drifting. `scale` multiplies the m
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
@@ -32,8 +33,12 @@ def load_record(
     p = Path(path)
     if not p.is_file():
         raise LiqsimError(f"Invalid value for `{key}`: {str(path)!r} does not exist.")
+    # comment lines go first: genfromtxt would take a leading `#` line for the header
+    lines = [
+        ln for ln in p.read_text().splitlines() if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     try:
-        data = np.genfromtxt(p, delimiter=",", names=True, comments="#", dtype=float)
+        data = np.genfromtxt(io.StringIO("\n".join(lines)), delimiter=",", names=True, dtype=float)
     except ValueError as exc:
         raise LiqsimError(f"Invalid value for `{key}`: {str(path)!r} is not a CSV: {exc}") from None
     names = data.dtype.names or ()

@@ -1,0 +1,152 @@
+"""Shaking schedules end to end: sine -> rest -> sine, `until: front_height`, `record` events.
+
+Small runs of the tiny scene (tests/conftest.py). numba runs on one thread here: on a loaded
+two-core machine the parallel kernels' launch cost dominates such small layers (a run of
+52 grains is ~10x slower on two contended threads than on one).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+import pytest
+import xarray as xr
+from conftest import tiny_spec_dict
+
+from liqsim.analysis import front_height
+from liqsim.config import build_spec
+from liqsim.simulation import run
+
+AMPLITUDE = 4.31e-3
+FREQUENCY = 3.8  # Γ = A ω² / g = 0.25
+
+
+@pytest.fixture
+def one_thread():
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    yield
+    numba.set_num_threads(before)
+
+
+def _run(tmp_path, name, **sections):
+    spec = build_spec(tiny_spec_dict(**sections))
+    out = run(spec, tmp_path / f"{name}.nc", quiet=True)
+    with xr.open_dataset(out) as ds:
+        return ds.load()
+
+
+def test_sine_rest_sine(tmp_path, one_thread):
+    durations = (0.1, 0.1, 0.1)
+    shaking = [
+        {"waveform": "sine", "amplitude": AMPLITUDE, "frequency": FREQUENCY, "duration": 0.1},
+        {"rest": 0.1},
+        {"waveform": "sine", "amplitude": AMPLITUDE, "frequency": FREQUENCY, "duration": 0.1},
+    ]
+    ds = _run(tmp_path, "sine_rest_sine", shaking=shaking)
+    dt = ds.attrs["dt"]
+    t = ds.time.values
+    start, end = ds.attrs["event_start"], ds.attrs["event_end"]
+    assert ds.attrs["completed"] == 1
+    # the run ends at the end of the schedule
+    assert t[-1] == pytest.approx(sum(durations), abs=2 * dt)
+    np.testing.assert_allclose(end - start, durations, atol=2 * dt)
+    np.testing.assert_allclose(start[1:], end[:-1])
+    # during the rest the wall is still, at the displacement the first sine left it
+    rest = (t > start[1] + 0.5 * dt) & (t < end[1] + 0.5 * dt)
+    assert rest.sum() >= 9
+    assert np.all(ds.wall_u.values[rest] == 0.0)
+    x_rest = ds.wall_x.values[rest]
+    assert np.all(x_rest == x_rest[0])
+    omega = 2 * math.pi * FREQUENCY
+    assert x_rest[0] == pytest.approx(AMPLITUDE * math.sin(omega * end[0]), abs=1e-12)
+    assert abs(x_rest[0]) > 0.5 * AMPLITUDE  # a non-trivial standstill
+    # both sines move the wall; the second starts from where the wall stood
+    first = t < end[0] - 0.5 * dt
+    second = t > start[2] + 0.5 * dt
+    assert np.abs(ds.wall_u.values[first]).max() > 0.5 * AMPLITUDE * omega
+    expected = x_rest[0] + AMPLITUDE * np.sin(omega * (t[second] - start[2]))
+    np.testing.assert_allclose(ds.wall_x.values[second], expected, atol=1e-12)
+    # per-event shaking measures: the rest has none
+    np.testing.assert_allclose(ds.attrs["event_pgv"], [AMPLITUDE * omega, 0.0, AMPLITUDE * omega])
+
+
+def test_until_front_height_stops_event(tmp_path, one_thread):
+    """A dpp column 16 cm high (~150 grains) stops its event when the front reaches H/2.
+
+    κ0 is 5x the scene-A 6.1e-11 m²: the front then rises 5x faster and the fluid is
+    coupled 5x less often, so the front reaches mid-depth after ~1.7 s instead of ~8 s.
+    """
+    cap = 4.0
+    ds = _run(
+        tmp_path,
+        "until",
+        layer={"width": 0.1, "height": 0.16},
+        fluid={"mode": "dpp", "permeability": 3.05e-10},
+        shaking=[
+            {
+                "waveform": "one_minus_cos",
+                "amplitude": AMPLITUDE,
+                "frequency": FREQUENCY,
+                "duration": cap,
+                "until": {"front_height": 0.5},
+            }
+        ],
+    )
+    assert ds.attrs["completed"] == 1
+    t = ds.time.values
+    height = ds.attrs["layer_height"]
+    assert t[-1] < cap - 0.5, "the event ran to its cap: the front never reached H/2"
+    # a one-element array attribute reads back as a scalar
+    assert np.atleast_1d(ds.attrs["event_end"])[0] == pytest.approx(t[-1])
+    h = front_height(t, ds.z.values, ds.u_sz.values, ds.attrs["u_terminal"])
+    assert h[-1] >= 0.5 * height
+    # the front rose to get there: it was well below H/2 half a second before the stop
+    early = t < t[-1] - 0.5
+    assert not np.any(h[early] >= 0.5 * height)
+
+
+def _baseline_corrected_displacement(t, acc):
+    """Independent reference: integrate a(t) (trapezoid), remove the velocity's linear trend
+    (least squares), integrate again."""
+    h = t[1] - t[0]
+    v = np.concatenate(([0.0], np.cumsum(0.5 * h * (acc[1:] + acc[:-1]))))
+    design = np.vstack([np.ones_like(t), t - t[0]]).T
+    coef, *_ = np.linalg.lstsq(design, v, rcond=None)
+    v = v - design @ coef
+    return np.concatenate(([0.0], np.cumsum(0.5 * h * (v[1:] + v[:-1]))))
+
+
+def test_record_event_follows_baseline_corrected_integral(tmp_path, one_thread):
+    h = 5e-4
+    t = np.arange(0.0, 0.2 + 0.5 * h, h)
+    omega = 2 * math.pi * 10.0
+    # a 10 Hz sine burst with a constant accelerometer offset (the baseline error)
+    acc = -2e-3 * omega**2 * np.sin(omega * t) + 0.05
+    csv = tmp_path / "motion.csv"
+    rows = "\n".join(f"{a:.17g},{b:.17g}" for a, b in zip(t, acc, strict=True))
+    csv.write_text("time,acceleration\n" + rows + "\n")
+    ds = _run(tmp_path, "record", shaking=[{"waveform": "record", "file": str(csv)}])
+    assert ds.attrs["completed"] == 1
+    dt = ds.attrs["dt"]
+    time = ds.time.values
+    assert time[-1] == pytest.approx(t[-1], abs=2 * dt)
+    expected = np.interp(time, t, _baseline_corrected_displacement(t, acc))
+    assert np.abs(expected).max() > 1e-3  # the motion is not trivially small
+    np.testing.assert_allclose(ds.wall_x.values, expected, atol=1e-9)
+    # without the correction the offset would drift the wall by 0.5 * 0.05 * 0.2² = 1 mm
+    raw_v = np.concatenate(([0.0], np.cumsum(0.5 * h * (acc[1:] + acc[:-1]))))
+    raw_x = np.concatenate(([0.0], np.cumsum(0.5 * h * (raw_v[1:] + raw_v[:-1]))))
+    assert abs(raw_x[-1] - ds.wall_x.values[-1]) > 5e-4
+    assert np.atleast_1d(ds.attrs["event_pgv"])[0] > 0
+
+
+def test_record_file_may_start_with_a_comment(tmp_path):
+    from liqsim.grains.records import load_record
+
+    csv = tmp_path / "motion.csv"
+    csv.write_text("# a comment\ntime,displacement\n0.0,0.0\n0.001,1e-6\n0.002,2e-6\n")
+    t, x = load_record(csv)
+    np.testing.assert_allclose(x, [0.0, 1e-6, 2e-6])
