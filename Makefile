@@ -8,7 +8,7 @@ BIN := $(VENV)/bin
 $(BIN)/liqsim: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[test,cluster]"
+	$(BIN)/python -m pip install -q -e ".[test]"
 	touch $@
 
 setup: $(BIN)/liqsim
