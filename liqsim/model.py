@@ -139,6 +139,7 @@ class Model:
         spec = self.spec
         s = self.state
         phi0 = self.sample(self.spec.output.bin_height * self.d_mean, 4)["mean_porosity"]
+        self.phi0_fluid = phi0
         self.kappa0, self.alpha = kappa0_alpha(spec, phi0)
         grid = make_grid(
             s.width, self.water_level, spec.fluid.grid_spacing * self.d_mean, self.d_mean
@@ -302,6 +303,17 @@ class Model:
             else f"a contact overlap reached {overlap:.2f} of a grain radius "
             f"(limit {OVERLAP_LIMIT})"
         )
+        if self.fluid is not None:
+            tau = drag_relaxation_time(self.spec, self.kappa0, self.phi0_fluid)
+            interval = self.update_interval * self.dt
+            if interval > tau:
+                return (
+                    f"The coupled run is unstable: at t = {self.t:.6g} s {what}. The seepage "
+                    f"force is held for fluid.update_interval = {self.update_interval} steps "
+                    f"= {interval:.3g} s, longer than the drag relaxation time τ = {tau:.3g} s; "
+                    "the explicit coupling is unstable beyond ~2τ (docs/coupling.md). Use "
+                    "`fluid.update_interval: auto` (τ/2)."
+                )
         return (
             f"The DEM is unstable: at t = {self.t:.6g} s {what}. The time step dt = "
             f"{self.dt:.3g} s is {self.dt / t_col:.3g} t_col; the velocity-Verlet bound for "

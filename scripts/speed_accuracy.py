@@ -6,7 +6,11 @@ auto coupling, backward Euler). Errors: front velocity, linear compaction rate (
 slope before t_e), Δφ, and the relative L2 error of the time-averaged P' profile. The front
 model is compared too. Writes docs/speed_accuracy.{csv,png,md}.
 
-Usage: python scripts/speed_accuracy.py [--duration 2.0] [--width 0.8] [--quick]
+Usage: python scripts/speed_accuracy.py [--duration 2.0] [--width 0.8] [--reuse]
+
+The linear compaction rate is the slope of the settlement over the second half of the run,
+Δφ the interior porosity drop over the run (a front velocity needs a longer run than the
+ladder affords on this machine; it is reported where `analyze` finds one).
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from liqsim.analysis import analyze_file
 from liqsim.bench import prepared_state
 from liqsim.config import build_spec
 from liqsim.config.derived import time_step
+from liqsim.errors import LiqsimError
 from liqsim.front import run_front
 from liqsim.output.packing_io import write_packing
 from liqsim.simulation import run
@@ -64,6 +69,23 @@ def mean_profile(ds: xr.Dataset, t0: float, t1: float) -> np.ndarray:
     return ds.pressure.sel(time=slice(t0, t1)).mean("time").values
 
 
+def settlement_rate(ds: xr.Dataset) -> float:
+    """Linear compaction rate: slope of the settlement over the second half of the run (m/s)."""
+    t = ds.time.values
+    keep = t >= 0.5 * t[-1]
+    return float(np.polyfit(t[keep], ds.settlement.values[keep], 1)[0])
+
+
+def porosity_drop(ds: xr.Dataset) -> float:
+    """Δφ of the interior sub-layers between the start and the last 0.1 s of the run."""
+    H = ds.attrs["layer_height"]
+    half = 0.5 * float(ds.z[1] - ds.z[0])
+    inside = ((ds.z > ds.z[0]) & (ds.z + half < H)).values
+    phi = ds.porosity.values[:, inside].mean(axis=1)
+    late = ds.time.values >= ds.time.values[-1] - 0.1
+    return float(phi[0] - phi[late].mean())
+
+
 def rel(a, b):
     if a is None or b is None or not np.isfinite(a) or not np.isfinite(b) or b == 0:
         return math.nan
@@ -76,6 +98,7 @@ def main() -> None:
     ap.add_argument("--width", type=float, default=0.8)
     ap.add_argument("--out", type=Path, default=ROOT / "runs" / "speed_accuracy")
     ap.add_argument("--skip", nargs="*", default=[])
+    ap.add_argument("--reuse", action="store_true", help="keep finished result files")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -88,6 +111,7 @@ def main() -> None:
     from liqsim.model import coupling_interval
 
     rows = []
+    unstable: list[tuple[str, float, str]] = []
     ref = None
     for setting, overrides in LADDER:
         if setting in args.skip:
@@ -101,9 +125,17 @@ def main() -> None:
             spec = build_spec(spec.model_dump(mode="json"),
                               [f"fluid.update_interval={auto * mult}"])  # fmt: skip
         path = args.out / f"{setting}.nc"
-        t0 = time.perf_counter()
-        run(spec, path, quiet=True)
-        wall = time.perf_counter() - t0
+        if args.reuse and path.is_file() and int(xr.open_dataset(path).attrs["completed"]) == 1:
+            wall = float(xr.open_dataset(path).attrs["wall_seconds"])
+        else:
+            t0 = time.perf_counter()
+            try:
+                run(spec, path, quiet=True)
+            except LiqsimError as exc:  # a setting past its stability limit is a result too
+                print(json.dumps({"setting": setting, "unstable": str(exc)[:200]}))
+                unstable.append((setting, time.perf_counter() - t0, str(exc).split(".")[0]))
+                continue
+            wall = time.perf_counter() - t0
         summary = analyze_file(path)
         ds = xr.open_dataset(path)
         t_end = float(ds.time[-1])
@@ -112,8 +144,8 @@ def main() -> None:
             "setting": setting,
             "wall_seconds": wall,
             "front_velocity": summary.get("front_velocity"),
-            "compaction_rate": summary.get("settlement_rate"),
-            "delta_phi": summary.get("delta_phi"),
+            "compaction_rate": settlement_rate(ds),
+            "delta_phi": porosity_drop(ds),
             "classification": summary.get("classification"),
             "profile": prof,
             "z": ds.z.values,
@@ -125,14 +157,11 @@ def main() -> None:
         print(json.dumps({k: v for k, v in row.items() if k not in ("profile", "z")}))
 
     # the front model with the reference's measured porosities
-    ref_summary = analyze_file(args.out / "reference.nc")
+    with xr.open_dataset(args.out / "reference.nc") as rds:
+        phi0_ref = float(rds.attrs["phi0"])
     fspec = base_spec(args.width, args.duration, None)
     fspec["model"] = "front"
-    fspec["front"] = {
-        "phi0": ref_summary.get("phi0") or 0.434,
-        "delta_phi": ref_summary.get("delta_phi") or 0.01,
-        "t_i": ref_summary.get("t_i") or 0.0,
-    }
+    fspec["front"] = {"phi0": phi0_ref, "delta_phi": max(ref["delta_phi"], 1e-4), "t_i": 0.0}
     fspec["layer"].pop("packing")
     fspec["fluid"] = {"permeability": 6.1e-11}
     t0 = time.perf_counter()
@@ -147,8 +176,8 @@ def main() -> None:
             "setting": "front_model",
             "wall_seconds": fwall,
             "front_velocity": fsum.get("front_velocity"),
-            "compaction_rate": fsum.get("settlement_rate"),
-            "delta_phi": fsum.get("delta_phi"),
+            "compaction_rate": settlement_rate(fds),
+            "delta_phi": porosity_drop(fds),
             "classification": fsum.get("classification"),
             "profile": np.interp(ref["z"], fds.z.values, front_profile),
             "z": ref["z"],
@@ -172,6 +201,10 @@ def main() -> None:
             "delta_phi": r["delta_phi"],
             "classification": r["classification"],
         })  # fmt: skip
+    for setting, wall, why in unstable:
+        table.append({**{k: math.nan for k in table[0]}, "setting": setting,
+                      "wall_seconds": round(wall, 2), "speedup": math.nan,
+                      "classification": f"unstable: {why}"})  # fmt: skip
     DOCS.mkdir(exist_ok=True)
     with open(DOCS / "speed_accuracy.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(table[0]))
@@ -190,6 +223,8 @@ def chart(table: list[dict]) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.5))
     pts = []
     for r in table[1:]:
+        if str(r["classification"]).startswith("unstable"):
+            continue
         errs = [r[k] for k in r if k.startswith("error_") and np.isfinite(r[k])]
         e = max(errs) if errs else math.nan
         pts.append((r["wall_seconds"], e, r["setting"]))

@@ -73,3 +73,20 @@ def test_stable_step_passes_the_same_check(packing):
     model.advance(1000)
     assert model.steps_done == 1000
     assert np.isfinite(state.x).all()
+
+
+def test_coupling_interval_beyond_its_bound_is_stopped_with_clear_message(tmp_path):
+    # k_n = 1e5, κ0 = 6.1e-11: auto = 5 steps (τ/2); 40 steps ≈ 3.7 τ is past the ~2τ bound
+    spec = tiny_spec_dict(
+        fluid={"mode": "dpp", "permeability": 6.1e-11, "update_interval": 40},
+        shaking=[{"waveform": "one_minus_cos", "amplitude": 4.31e-4, "frequency": 12.0,
+                  "duration": 1.0}],
+    )  # fmt: skip
+    cfg = tmp_path / "bad_cadence.yaml"
+    cfg.write_text(yaml.safe_dump(spec))
+    res = CliRunner().invoke(app, ["validate", str(cfg)])
+    assert res.exit_code == 0 and "update_interval" in res.output  # warned
+    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "c.nc"), "--quiet"])
+    assert res.exit_code != 0
+    assert "update_interval = 40" in res.output and "τ" in res.output
+    assert "Traceback" not in res.output
