@@ -19,7 +19,7 @@ from liqsim.config.derived import (
     time_step,
 )
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
-from liqsim.errors import InstabilityError
+from liqsim.errors import InstabilityError, SpecError
 from liqsim.grains.diagnostics import contact_stress_planes, layer_scalars, sublayer_fields
 from liqsim.grains.distribution import diameter_range
 from liqsim.grains.kernels import advance, forces_once
@@ -155,6 +155,18 @@ class Model:
         )
         self._calibrate_permeability(spec)
         self.update_interval = coupling_interval(spec, self.dt, self.kappa0, phi0)
+        tau = drag_relaxation_time(spec, self.kappa0, phi0)
+        if self.update_interval * self.dt > tau and not spec.fluid.allow_unstable:
+            raise SpecError(
+                "fluid.update_interval",
+                self.update_interval,
+                f"Holding the seepage force for update_interval = {self.update_interval} steps "
+                f"= {self.update_interval * self.dt:.3g} s exceeds the drag relaxation time "
+                f"τ = {tau:.3g} s; the explicit coupling is unstable between τ and 2τ and "
+                "gives wrong answers before it blows up (docs/coupling.md). Use `auto` (τ/2), "
+                "at most τ/dt = "
+                f"{int(tau / self.dt)} steps, or set `fluid.allow_unstable: true` to study it.",
+            )
         # P' = 0 (hydrostatic) and no seepage force until the first update
         self._wall_at_update = self.wall_x
         self.state.disp_x[:] = 0.0

@@ -58,8 +58,15 @@ LADDER = [
     ("kn_x1e-2", ["contact.softening=1e-2"]),
     ("kn_x1e-3", ["contact.softening=1e-3"]),
     ("kn_x1e-4", ["contact.softening=1e-4"]),
-    ("kn_x1e-2_update_x4", ["contact.softening=1e-2", "fluid.update_interval=UPDATE4"]),
-    ("kn_x1e-2_update_x16", ["contact.softening=1e-2", "fluid.update_interval=UPDATE16"]),
+    # past the coupling bound: refused unless allowed, to show what happens there
+    (
+        "kn_x1e-2_update_x4",
+        ["contact.softening=1e-2", "fluid.allow_unstable=true", "fluid.update_interval=UPDATE4"],
+    ),
+    (
+        "kn_x1e-2_update_x16",
+        ["contact.softening=1e-2", "fluid.allow_unstable=true", "fluid.update_interval=UPDATE16"],
+    ),
     ("kn_x1e-2_quasi_static", ["contact.softening=1e-2", "fluid.scheme=quasi_static"]),
     ("kn_x1e-2_dt_factor_0.2", ["contact.softening=1e-2", "time.dt_factor=0.2"]),
 ]
@@ -187,7 +194,8 @@ def main() -> None:
     table = []
     for r in rows:
         p_ref = ref["profile"]
-        l2 = float(np.linalg.norm(r["profile"] - p_ref) / max(np.linalg.norm(p_ref), 1e-30))
+        prof = np.interp(ref["z"], r["z"], r["profile"])  # a blown-up layer has more bins
+        l2 = float(np.linalg.norm(prof - p_ref) / max(np.linalg.norm(p_ref), 1e-30))
         table.append({
             "setting": r["setting"],
             "wall_seconds": round(r["wall_seconds"], 2),

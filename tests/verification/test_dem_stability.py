@@ -87,6 +87,12 @@ def test_coupling_interval_beyond_its_bound_is_stopped_with_clear_message(tmp_pa
     res = CliRunner().invoke(app, ["validate", str(cfg)])
     assert res.exit_code == 0 and "update_interval" in res.output  # warned
     res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "c.nc"), "--quiet"])
-    assert res.exit_code != 0
+    assert res.exit_code != 0  # refused before stepping
     assert "update_interval = 40" in res.output and "τ" in res.output
     assert "Traceback" not in res.output
+    # allowed on purpose, the run guard stops it once it diverges
+    spec["fluid"]["allow_unstable"] = True
+    cfg.write_text(yaml.safe_dump(spec))
+    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "d.nc"), "--quiet"])
+    assert res.exit_code != 0
+    assert "The coupled run is unstable" in res.output and "update_interval = 40" in res.output
