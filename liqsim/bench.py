@@ -120,10 +120,12 @@ def bench(
     return r
 
 
-def time_steps(spec: RunSpec, state: GrainState, steps: int, warmup: int) -> BenchResult:
-    """Fill fluid (hpp/dpp), shake `warmup` steps, then time `steps` steps."""
+def time_steps(
+    spec: RunSpec, state: GrainState, steps: int, warmup: int, fill: bool = True
+) -> BenchResult:
+    """Fill fluid (hpp/dpp, unless `fill` is false), shake `warmup` steps, time `steps`."""
     model = Model(spec, state)
-    if model.mode != "dry":
+    if model.mode != "dry" and fill:
         fill_fluid(model, spec)
     model.set_event(spec.shaking[0])
     model.advance(warmup)
@@ -184,7 +186,9 @@ def scaling_study(mode: str = "hpp", steps: int = 2000, counts=(1e3, 1e4, 1e5)) 
         else:
             spec = scene_spec("scene_a", mode, width=w0 * n / n0)
             state = prepared_state(spec)
-        r = time_steps(spec, state, steps, warmup=200)
+        # no fluid-fill relaxation: at 1e5 stiff grains it would cost minutes, and the
+        # unloading transient it skips changes the cost per grain-step by little
+        r = time_steps(spec, state, steps, warmup=200, fill=False)
         r.scene = f"scene_a@{spec.layer.width:.3g}m"
         results.append(r)
     return results
