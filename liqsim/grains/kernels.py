@@ -55,23 +55,15 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
             i += 1
         bounds[c] = i
     bounds[n_chunks] = n_mobile
-    n_cross = 0
-    for c in range(n_chunks):
-        for i in range(bounds[c], bounds[c + 1]):
-            for k in range(start[i], start[i + 1]):
-                j = nbr[k]
-                if bounds[c + 1] <= j < n_mobile:
-                    n_cross += 1
-    cross = np.empty(n_cross, dtype=np.int64)
+    cross = np.empty(nbr.shape[0], dtype=np.int64)
     q = 0
     for c in range(n_chunks):
         for i in range(bounds[c], bounds[c + 1]):
             for k in range(start[i], start[i + 1]):
-                j = nbr[k]
-                if bounds[c + 1] <= j < n_mobile:
+                if bounds[c + 1] <= nbr[k] < n_mobile:
                     cross[q] = k
                     q += 1
-    return bounds, cross
+    return bounds, cross[:q].copy()
 
 
 @njit(cache=True)
