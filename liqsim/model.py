@@ -209,7 +209,7 @@ class Model:
         """Recompute accelerations from the current positions and velocities (t fixed)."""
         s = self.state
         n = s.n_total
-        fx, fz, tq = np.empty(n), np.empty(n), np.empty(n)
+        fx, fz, tq = np.zeros(n), np.zeros(n), np.zeros(n)  # wall entries stay 0
         xi = s.xi.copy()  # a force evaluation at fixed time must not advance the history
         forces_once(
             s.x, s.z, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, self.ext_fx, self.ext_fz,

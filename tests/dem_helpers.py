@@ -39,7 +39,7 @@ class KernelRun:
         )
         self.fn = np.zeros(s.nbr.shape[0])
         self.ft = np.zeros(s.nbr.shape[0])
-        fx, fz, tq = np.empty(n), np.empty(n), np.empty(n)
+        fx, fz, tq = np.zeros(n), np.zeros(n), np.zeros(n)  # wall entries stay 0
         forces_once(
             s.x,
             s.z,

@@ -128,6 +128,23 @@ def estimated_grains(spec: RunSpec, phi0: float = NOMINAL_PHI0) -> int:
     return max(1, int(round(solid / v_mean)))
 
 
+# measured cost of one pressure update (s): fixed overhead + per grid node (docs/fluid.md)
+FLUID_UPDATE_SECONDS = 2.5e-4
+FLUID_NODE_SECONDS = 1.0e-6
+
+
+def fluid_seconds(spec: RunSpec, steps: int, dt: float, kappa0: float, phi0: float) -> float:
+    """Estimated wall time of the pressure updates of a dpp run at the `auto` cadence."""
+    if spec.fluid.mode != "dpp":
+        return 0.0
+    tau = kappa0 * spec.grains.density * (1.0 - phi0) / spec.fluid.viscosity
+    k = spec.fluid.update_interval
+    interval = max(1, int(0.5 * tau / dt)) if k == "auto" else int(k)
+    dx = spec.fluid.grid_spacing * spec.grains.diameter.mean
+    nodes = (spec.layer.width / dx + 1) * (spec.layer.height / dx + 1)
+    return steps / interval * (FLUID_UPDATE_SECONDS + FLUID_NODE_SECONDS * nodes)
+
+
 @dataclass
 class Derived:
     """Numbers derived from a spec, printed by `liqsim validate` and stored in results."""
@@ -203,5 +220,6 @@ def derive(
         simulated_time=sim_time,
         steps=steps,
         grain_steps=grain_steps,
-        est_wall_seconds=grain_steps / ASSUMED_THROUGHPUT,
+        est_wall_seconds=grain_steps / ASSUMED_THROUGHPUT
+        + fluid_seconds(spec, steps, dt, kappa0, phi0),
     )
