@@ -49,8 +49,6 @@ log = logging.getLogger(__name__)
 
 # an event with `until` and no `duration` stops after this long at the latest (s)
 UNTIL_TIME_LIMIT = 100.0
-# overlap / radius beyond which the contact law is no longer meaningful: the run stops
-OVERLAP_LIMIT = 0.5
 # samples buffered before they are appended to the result file's working copy
 FLUSH_SAMPLES = 50
 # spec keys that may change between an interrupted run and its resumption
@@ -718,25 +716,14 @@ class FrontStop:
 
 
 def check_instability(sim: Simulation) -> None:
-    """Stop with a clear message when the DEM left its stable range."""
-    model = sim.model
-    s = sim.last
-    bound = math.sqrt(2.0) * sim.derived.t_col
-    if not model.finite() or not np.isfinite(s["kinetic_energy"]):
-        raise InstabilityError(
-            f"The grain state became non-finite at t = {model.t:.6g} s. The time step "
-            f"dt = {model.dt:.3g} s is beyond the stable range of the contact law (undamped "
-            f"bound ~ sqrt(2) t_col = {bound:.3g} s; recommended dt_factor 0.1 gives "
-            f"{0.1 * sim.derived.t_col:.3g} s). Lower `time.dt` or `time.dt_factor`."
-        )
-    if s["max_overlap"] > OVERLAP_LIMIT:
-        raise InstabilityError(
-            f"A contact overlap reached {s['max_overlap']:.2f} of a grain radius at "
-            f"t = {model.t:.6g} s (limit {OVERLAP_LIMIT}). The time step dt = {model.dt:.3g} s "
-            f"is too large for k_n = {model.kn:.3g} N/m (bound ~ sqrt(2) t_col = {bound:.3g} s), "
-            "or the contacts are too soft for the load. Lower `time.dt`/`time.dt_factor` or "
-            "raise `contact.kn`."
-        )
+    """Stop with a clear message when the grain state turned non-finite.
+
+    Runaway overlaps are caught inside the kernel (`Model.advance`), step by step; this
+    sample-level check catches non-finite grains that touch nothing. Both use the model's
+    message, which names the time step or coupling cadence and its bound.
+    """
+    if not sim.model.finite() or not np.isfinite(sim.last["kinetic_energy"]):
+        raise InstabilityError(sim.model.instability_message(math.nan))
 
 
 def _stderr(msg: str) -> None:
