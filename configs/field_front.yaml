@@ -1,4 +1,4 @@
-# Field scale, drained compaction-front theory (`model: front`, PHYSICS.md §4): a 5 m
+# Field scale, drained compaction-front theory (`model: front`, docs/physics.md §4): a 5 m
 # saturated layer of fine sand (d = 0.2 mm, kappa0 = 5e-11 m², phi0 = 0.40, delta_phi =
 # 0.004) shaken for 30 s at 1 Hz (PGV 0.31 m/s). Runs in about a second, no grains.
 # Expected (closed form): u_terminal = 4.83e-4 m/s, front velocity 0.0724 m/s, the front

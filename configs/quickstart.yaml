@@ -1,7 +1,7 @@
 # Quickstart: a 30 cm wide, 12 cm high saturated layer (~400 grains) shaken at Γ = 0.25
 # above the compaction threshold, with hydrostatic pore pressure (hpp). Soft contacts
 # (k_n = 1e6 N/m, restitution 0.5) keep it to about a minute on two cores.
-# Reproduces: shear and compaction above Γc (PHYSICS.md §5 A, qualitatively).
+# Reproduces: shear and compaction above Γc (docs/physics.md §5 A, qualitatively).
 name: quickstart
 seed: 1
 grains:

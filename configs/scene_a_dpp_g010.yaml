@@ -1,4 +1,4 @@
-# Scene A of PHYSICS.md §5 (Ben-Zeev et al. 2020, "compaction front"), dynamic pore
+# Scene A of docs/physics.md §5 (Ben-Zeev et al. 2020, "compaction front"), dynamic pore
 # pressure (dpp), kappa0 = 6.1e-11 m² (De ~ 1e-3), X = A sin(wt), A = 0.0431 cm,
 # f = 7.593 Hz: Gamma = 0.10, below the compaction threshold.
 # Expected: no compaction and no liquefaction: rigid translation, P' ~ 0, no front.

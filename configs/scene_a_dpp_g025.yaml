@@ -1,4 +1,4 @@
-# Scene A of PHYSICS.md §5 (Ben-Zeev et al. 2020, "compaction front"), dynamic pore
+# Scene A of docs/physics.md §5 (Ben-Zeev et al. 2020, "compaction front"), dynamic pore
 # pressure (dpp), kappa0 = 6.1e-11 m² (De ~ 2e-3), X = A sin(wt), A = 0.0431 cm,
 # f = 12.006 Hz: Gamma = 0.25, above the compaction threshold.
 # Expected: drained liquefaction: P' reaches sigma0 above a compaction front that rises from

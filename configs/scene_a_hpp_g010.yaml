@@ -1,4 +1,4 @@
-# Scene A of PHYSICS.md §5 (Ben-Zeev et al. 2020, "compaction front"), hydrostatic pore
+# Scene A of docs/physics.md §5 (Ben-Zeev et al. 2020, "compaction front"), hydrostatic pore
 # pressure (hpp), X = A sin(wt), A = 0.0431 cm, f = 7.593 Hz: Gamma = 0.10, below the hpp
 # compaction threshold Gamma_c ~ (mu/2)(rho_s - rho_f)/rho_s = 0.155.
 # Expected: no compaction; the layer translates rigidly with the wall (du_sx/dz ~ 0),

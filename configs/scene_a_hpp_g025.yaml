@@ -1,4 +1,4 @@
-# Scene A of PHYSICS.md §5 (Ben-Zeev et al. 2020, "compaction front"), hydrostatic pore
+# Scene A of docs/physics.md §5 (Ben-Zeev et al. 2020, "compaction front"), hydrostatic pore
 # pressure (hpp), X = A sin(wt), A = 0.0431 cm, f = 12.006 Hz: Gamma = 0.25, above the hpp
 # compaction threshold Gamma_c ~ 0.155.
 # Expected: shear and compaction of the layer (settlement grows with time), no pore pressure

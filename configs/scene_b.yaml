@@ -1,4 +1,4 @@
-# Scene B of PHYSICS.md §5 (Ben-Zeev et al. 2022, "liquefaction beyond the near field"):
+# Scene B of docs/physics.md §5 (Ben-Zeev et al. 2022, "liquefaction beyond the near field"):
 # a 1.44 m deep, 0.4 m wide saturated layer (~6,000 grains), dynamic pore pressure,
 # kappa0 = 6.6e-11 m², shaken by X = A (1 - cos wt). This base runs case s3 of the paper
 # (A = 0.0431 cm, f = 9.32 Hz, Sp = 3.92 J m^-3 s^-1); sweep_scene_b.yaml runs s1-s20.

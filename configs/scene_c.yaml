@@ -1,4 +1,4 @@
-# Scene C of PHYSICS.md §5 (Ben-Zeev et al. 2023, recurrent liquefaction): the scene B layer
+# Scene C of docs/physics.md §5 (Ben-Zeev et al. 2023, recurrent liquefaction): the scene B layer
 # (1.44 m x 0.4 m, ~6,000 grains, dpp, kappa0 = 6.6e-11 m²) shaken twice, A = 0.0431 cm,
 # X = A (1 - cos wt). Event 1 stops when the compaction front reaches mid-depth
 # (`until: {front_height: 0.5}`, the front `liqsim analyze` detects, evaluated online; capped

@@ -1,4 +1,4 @@
-# Scene A of PHYSICS.md §5 (Ben-Zeev et al. 2020): hpp and dpp, Gamma = 0.10 and 0.25, both
+# Scene A of docs/physics.md §5 (Ben-Zeev et al. 2020): hpp and dpp, Gamma = 0.10 and 0.25, both
 # amplitudes (A = 0.0431 cm "small" and 0.431 cm "large"; f from Gamma = A w^2 / g), X = A
 # sin(wt), kappa0 = 6.1e-11 m², 10 s each. The *_small cases are the four scene_a_*.yaml
 # configs. Reproduces: no compaction below Gamma_c ~ 0.155, compaction above it; in dpp the

@@ -1,4 +1,4 @@
-# Scene B shaking cases s1-s20 of PHYSICS.md §5 (Ben-Zeev et al. 2022): X = A (1 - cos wt)
+# Scene B shaking cases s1-s20 of docs/physics.md §5 (Ben-Zeev et al. 2022): X = A (1 - cos wt)
 # on the scene_b.yaml layer (dpp, kappa0 = 6.6e-11 m², 20 s each). Amplitudes in metres
 # (the paper's table is in cm: 0.0431 cm = 4.31e-4 m).
 # Reproduces: front velocity, Delta phi and settlement against seismic power Sp = e f over

@@ -1,4 +1,4 @@
-# Scene C of PHYSICS.md §5 (Ben-Zeev et al. 2023, recurrent liquefaction): all nine
+# Scene C of docs/physics.md §5 (Ben-Zeev et al. 2023, recurrent liquefaction): all nine
 # (Sp1, Sp2) pairs of two shaking events on the scene_c.yaml schedule (event 1 until the
 # front reaches mid-depth, capped at 30 s; 1 s rest; event 2 for 30 s), A = 0.0431 cm.
 # Levels low/mid/high: f = 6.59/9.32/13.19 Hz, Sp = 1.39/3.92/11.1 J m^-3 s^-1. Case ids are

@@ -29,7 +29,7 @@ from liqsim.grains.state import GrainState
 from liqsim.model import Model
 from liqsim.output.packing_io import read_packing, write_packing
 
-# (width, height) of the benchmark scenes (PHYSICS.md §5)
+# (width, height) of the benchmark scenes (docs/physics.md §5)
 SCENES = {
     "scene_a": (0.8, 0.28),
     "scene_b": (0.4, 1.44),

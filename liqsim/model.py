@@ -30,7 +30,7 @@ from liqsim.grains.wall import REST, WAVEFORM_CODES, wall_motion
 # Verlet-list skin in mean grain diameters (see docs/performance.md for the choice)
 SKIN_DIAMETERS = 0.1
 # `fluid.update_interval: auto` couples every AUTO_COUPLING_FRACTION of the grain drag
-# relaxation time τ = κ0 ρ_s (1 − φ0)/η (PHYSICS.md §4); docs/coupling.md has the measurement
+# relaxation time τ = κ0 ρ_s (1 − φ0)/η (docs/physics.md §4); docs/coupling.md has the measurement
 AUTO_COUPLING_FRACTION = 0.5
 MAX_AUTO_INTERVAL = 2000
 # overlap / smaller radius beyond which the contact law is meaningless: the run stops
@@ -38,7 +38,7 @@ OVERLAP_LIMIT = 0.5
 
 
 def drag_relaxation_time(spec: RunSpec, kappa0: float, phi0: float) -> float:
-    """τ = κ0 ρ_s (1 − φ0)/η: how fast a grain reaches its settling speed (PHYSICS.md §4)."""
+    """τ = κ0 ρ_s (1 − φ0)/η: how fast a grain reaches its settling speed (docs/physics.md §4)."""
     return kappa0 * spec.grains.density * (1.0 - phi0) / spec.fluid.viscosity
 
 

@@ -1,7 +1,7 @@
 """The simulation: owns the clock, the shaking schedule, stop conditions, output and progress.
 
 The model knows physics and one advance; everything keyed to time (samples, checks,
-progress, stop conditions, checkpoints) lives here as named callbacks (ARCHITECTURE.md
+progress, stop conditions, checkpoints) lives here as named callbacks (docs/architecture.md
 habit 1). A run can be interrupted (SIGINT/SIGTERM) and resumed from its checkpoint with
 a bit-identical result; docs/reliability.md describes the checkpoint and the file protocol.
 """
@@ -654,7 +654,7 @@ def _event_steps(ev: ShakeEvent | RestEvent, dt: float, record=None) -> int:
 
 
 def shaking_measures(ev: ShakeEvent | RestEvent, density: float, record=None) -> dict:
-    """PGV, PGA, energy density e = ρ_s PGV²/4 and seismic power Sp = e f (PHYSICS.md §4)."""
+    """PGV, PGA, energy density e = ρ_s PGV²/4 and seismic power Sp = e f (docs/physics.md §4)."""
     if isinstance(ev, RestEvent):
         return {"pgv": 0.0, "pga": 0.0, "energy_density": 0.0, "seismic_power": 0.0}
     if ev.waveform == "record":

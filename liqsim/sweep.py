@@ -1,6 +1,6 @@
 """Parameter sweeps: expand a sweep spec into cases, run them locally or on Dask, summarise.
 
-A sweep spec (INTERFACES.md "Sweep spec", docs/sweeps.md) names a base run spec and either
+A sweep spec (docs/interfaces.md "Sweep spec", docs/sweeps.md) names a base run spec and either
 explicit `cases` (id -> dotted-path overrides) or a `grid` (cartesian product of value
 lists). Every case writes `out_dir/<id>.nc`; `out_dir/summary.csv` gets one row per case
 (id, overrides, status, error, the analysis summary), appended as cases finish and
@@ -35,7 +35,7 @@ SUMMARY_NAME = "summary.csv"
 # columns before the overrides and after them, then the analysis summary fields
 ID_COLUMN = "id"
 RUN_COLUMNS = ("status", "error", "result", "wall_seconds", "threads")
-# analysis summary keys copied into summary.csv: the INTERFACES.md keys, then a few more
+# analysis summary keys copied into summary.csv: the docs/interfaces.md keys, then a few more
 SUMMARY_FIELDS = (
     "liquefied",
     "front_velocity",

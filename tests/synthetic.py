@@ -1,6 +1,6 @@
 """Synthetic result files from the drained compaction-front theory plus noise (for tests).
 
-The theory (PHYSICS.md §4): during each shaking event, from t_i after its start, grains above
+The theory (docs/physics.md §4): during each shaking event, from t_i after its start, grains above
 the front settle at u_terminal and those below rest; the front rises from z0 at
 u_front = (1 - phi0)/(phi0 - phi_c) u_terminal until it meets the descending surface or the
 event ends (then it stalls and the next event's front starts at the stall height).

@@ -1,4 +1,4 @@
-"""Compaction-front detection z_front(t) and the automatic choice of t_i, t_f (PHYSICS.md §6)."""
+"""Compaction-front detection z_front(t) and the automatic choice of t_i, t_f (physics §6)."""
 
 from __future__ import annotations
 

@@ -11,7 +11,7 @@ from liqsim.errors import LiqsimError
 
 @dataclass(frozen=True)
 class AnalysisOptions:
-    """Knobs of `liqsim analyze`; the defaults follow the papers (PHYSICS.md §6).
+    """Knobs of `liqsim analyze`; the defaults follow the papers (docs/physics.md §6).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Read and check a result file (INTERFACES.md contract) into plain numpy arrays."""
+"""Read and check a result file (docs/interfaces.md contract) into plain numpy arrays."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import yaml
 
 from liqsim.errors import LiqsimError
 
-# the result-file contract (INTERFACES.md); `normal_stress` is an optional extra
+# the result-file contract (docs/interfaces.md); `normal_stress` is an optional extra
 ON_TIME_Z = (
     "u_sx",
     "u_sz",
@@ -178,7 +178,7 @@ def record_from_dataset(ds: xr.Dataset) -> Record:
     if missing:
         raise LiqsimError(
             f"The result file lacks the contract variable(s) {', '.join(missing)}; "
-            "`liqsim analyze` needs the full result-file contract of INTERFACES.md "
+            "`liqsim analyze` needs the full result-file contract of docs/interfaces.md "
             "(coordinates time and z; depth-time fields, sigma0 and the wall and surface "
             "series). Was it written by an older or foreign tool?"
         )
@@ -206,7 +206,7 @@ def record_from_dataset(ds: xr.Dataset) -> Record:
         raise LiqsimError(
             f"The result file's `u_terminal` attribute is {ds.attrs.get('u_terminal')!r}; it "
             "must be the positive terminal settling velocity u_szC (m/s) that normalises the "
-            "settling velocity (PHYSICS.md §4)."
+            "settling velocity (docs/physics.md §4)."
         )
 
     def tz(name: str) -> np.ndarray:

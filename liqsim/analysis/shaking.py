@@ -178,7 +178,7 @@ def resolve_timeline(
 def shaking_measures(
     event: ScheduleEvent, grain_density: float, time: np.ndarray, wall_u: np.ndarray
 ) -> dict[str, float | str | None]:
-    """Shaking measures of one event (PHYSICS.md §4).
+    """Shaking measures of one event (docs/physics.md §4).
 
     For a harmonic input of amplitude A and frequency f (omega = 2 pi f): PGV = A omega,
     PGA = A omega², Gamma = PGA/g, energy density e = rho_s PGV²/4 and seismic power

@@ -197,7 +197,7 @@ def _analyze_event(
     return EventAnalysis(ev, t_stop, fit, settle, jump, region, summary)
 
 
-# top-level keys taken from the primary event (INTERFACES.md names first)
+# top-level keys taken from the primary event (docs/interfaces.md names first)
 _PRIMARY_KEYS = (
     "classification",
     "liquefied",
@@ -241,7 +241,7 @@ def analyze(ds: xr.Dataset, options: AnalysisOptions | None = None) -> Analysis:
     Parameters
     ----------
     ds : xarray.Dataset
-        A result file's root group (see INTERFACES.md), e.g. from `xarray.open_dataset`.
+        A result file's root group (see docs/interfaces.md), e.g. from `xarray.open_dataset`.
     options : AnalysisOptions, optional
         Windows, thresholds and limits; the defaults follow the papers.
 
@@ -371,7 +371,7 @@ def to_jsonable(value: Any) -> Any:
 
 
 def analyze_dataset(ds: xr.Dataset, options: AnalysisOptions | None = None) -> dict[str, Any]:
-    """The JSON summary of a result dataset (INTERFACES.md keys and more).
+    """The JSON summary of a result dataset (docs/interfaces.md keys and more).
 
     Parameters
     ----------

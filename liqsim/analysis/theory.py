@@ -1,4 +1,4 @@
-"""The drained compaction-front theory (PHYSICS.md §4) beside the measurements."""
+"""The drained compaction-front theory (docs/physics.md §4) beside the measurements."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """Quantities derived from a run spec: time step, grain counts, κ0 <-> α, De, u_terminal, cost.
 
 One function per quantity, used by the model, by `liqsim validate` and by the stability
-checks (ARCHITECTURE.md habit 8).
+checks (docs/architecture.md habit 8).
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ from liqsim.grains.contact_theory import collision, damping_for_restitution
 from liqsim.grains.distribution import diameter_moment, diameter_range
 
 GRAVITY = 9.81
-# nominal porosity of a settled monolayer, used before a packing exists (PHYSICS.md §3)
+# nominal porosity of a settled monolayer, used before a packing exists (docs/physics.md §3)
 NOMINAL_PHI0 = 0.434
-# compaction-front width in mean diameters for the Deborah number (PHYSICS.md §4)
+# compaction-front width in mean diameters for the Deborah number (docs/physics.md §4)
 FRONT_WIDTH_DIAMETERS = 20.0
 # grain-steps per second assumed for cost estimates: scene A hpp on 2 cores measured
 # 3.4e7-3.8e7 (docs/performance.md); dpp costs ~15% more at the auto cadence
@@ -28,7 +28,7 @@ def sphere_mass(diameter: float, density: float) -> float:
 
 
 def collision_time(m_min: float, kn: float) -> float:
-    """t_col = sqrt(m_min / k_n) (PHYSICS.md §2)."""
+    """t_col = sqrt(m_min / k_n) (docs/physics.md §2)."""
     return math.sqrt(m_min / kn)
 
 
@@ -65,7 +65,7 @@ def mean_grain_mass(spec: RunSpec) -> float:
 
 
 def permeability_from_alpha(alpha: float, mean_radius: float, phi0: float) -> float:
-    """κ0 = α ⟨r⟩² φ0³/(1 − φ0)² (Kozeny-Carman, PHYSICS.md §3)."""
+    """κ0 = α ⟨r⟩² φ0³/(1 − φ0)² (Kozeny-Carman, docs/physics.md §3)."""
     return alpha * mean_radius**2 * phi0**3 / (1.0 - phi0) ** 2
 
 
@@ -87,7 +87,7 @@ def kappa0_alpha(spec: RunSpec, phi0: float) -> tuple[float, float]:
 
 
 def terminal_velocity(spec: RunSpec, kappa0: float, phi0: float) -> float:
-    """u_szC = (κ0/η)(1 − φ0)(ρ_s − ρ_f) g, magnitude (PHYSICS.md §4)."""
+    """u_szC = (κ0/η)(1 − φ0)(ρ_s − ρ_f) g, magnitude (docs/physics.md §4)."""
     f = spec.fluid
     return kappa0 / f.viscosity * (1 - phi0) * (spec.grains.density - f.density) * GRAVITY
 

@@ -173,7 +173,7 @@ def load_spec(path: str | Path, overrides: list[str] | None = None) -> RunSpec:
     Parameters
     ----------
     path : str or Path
-        YAML run spec (sections of INTERFACES.md).
+        YAML run spec (sections of docs/interfaces.md).
     overrides : list of str, optional
         ``key.path=value`` items; list entries by index (``shaking.0.frequency=9.32``).
 

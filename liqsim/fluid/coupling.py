@@ -1,4 +1,4 @@
-"""Two-way grain–fluid coupling: the interface the DEM model calls (PHYSICS.md §2–§3, dpp)."""
+"""Two-way grain–fluid coupling: the interface the DEM model calls (docs/physics.md §2–§3, dpp)."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ class FluidCoupling:
     viscosity : float
         Fluid viscosity η (Pa s).
     alpha : float
-        Kozeny–Carman prefactor α (PHYSICS.md §3).
+        Kozeny–Carman prefactor α (docs/physics.md §3).
     scheme : str
         Time scheme (`liqsim.fluid.pressure.scheme_names()`); default ``backward_euler``.
     linear_solver : str
@@ -276,7 +276,7 @@ class FluidCoupling:
         Evaluated on the vertical grid faces with the solver's harmonic-mean face
         permeability, then interpolated linearly. With no net volume flux through a
         horizontal plane (impermeable base), Darcy's law φ(u_f − u_s) = −(κ/η)∇P' gives
-        u_sz = ⟨κ ∂P'/∂z⟩/η: the solid velocity the drained relation predicts (PHYSICS.md §4).
+        u_sz = ⟨κ ∂P'/∂z⟩/η: the solid velocity the drained relation predicts (docs/physics.md §4).
         """
         k = self.permeability
         kf = 2.0 * k[1:] * k[:-1] / (k[1:] + k[:-1])

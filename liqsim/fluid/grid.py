@@ -1,4 +1,4 @@
-"""The pore-fluid grid: node layout, spacings and control volumes (PHYSICS.md §1, §3)."""
+"""The pore-fluid grid: node layout, spacings and control volumes (docs/physics.md §1, §3)."""
 
 from __future__ import annotations
 

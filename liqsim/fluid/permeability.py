@@ -1,4 +1,4 @@
-"""Kozeny–Carman permeability of the grain packing (PHYSICS.md §3)."""
+"""Kozeny–Carman permeability of the grain packing (docs/physics.md §3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Pore-pressure equation on the fluid grid: finite volumes, time schemes (PHYSICS.md §3).
+"""Pore-pressure equation on the fluid grid: finite volumes, time schemes (docs/physics.md §3).
 
 The equation ∂P'/∂t = (1/(βηφ)) ∇·(κ∇P') − (1/(βφ)) ∇·u_s is multiplied by βφ and
 integrated over each node's control area A_n (`FluidGrid.node_area`):

@@ -1,4 +1,4 @@
-"""Grain ↔ grid transfer kernels with bilinear weights (PHYSICS.md §2 seepage term, §3).
+"""Grain ↔ grid transfer kernels with bilinear weights (docs/physics.md §2 seepage term, §3).
 
 Kernels are plain array functions (``@njit(cache=True)``, float64). Grain arrays have length
 ``n_total``: indices ``[0, n_mobile)`` are mobile grains, ``[n_mobile, n_total)`` the glued
@@ -19,7 +19,7 @@ from numba import njit
 
 from liqsim.fluid.grid import FluidGrid
 
-# porosity clamps (PHYSICS.md §3 "guard empty and full cells"); see docs/fluid.md
+# porosity clamps (docs/physics.md §3 "guard empty and full cells"); see docs/fluid.md
 POROSITY_MAX = 0.99
 POROSITY_MIN = 0.05
 # a node whose solid volume is below this fraction of its control volume has no grains
@@ -63,7 +63,7 @@ def grains_to_grid(
     mom_z: np.ndarray,
     r2_sum: np.ndarray,
 ) -> None:
-    """Scatter grain volume, volume × velocity and volume × R² to the nodes (PHYSICS.md §3).
+    """Scatter grain volume, volume × velocity and volume × R² to the nodes (docs/physics.md §3).
 
     Accumulates, for every node n (flat arrays of length ``(nz_cells + 1) * nx``, zeroed here):
     ``solid[n] = Σ w V``, ``mom_x[n] = Σ w V u_x``, ``mom_z[n] = Σ w V u_z`` and
@@ -146,7 +146,7 @@ def nodal_fields(
     uz: np.ndarray,
     r2: np.ndarray,
 ) -> None:
-    """Nodal porosity, solid velocity and r̄² from the scattered sums (PHYSICS.md §3).
+    """Nodal porosity, solid velocity and r̄² from the scattered sums (docs/physics.md §3).
 
     ``φ = 1 − Σ w V / V_cv`` clamped to ``[phi_min, phi_max]``;
     ``u_s = Σ w V u / Σ w V`` and ``r̄² = Σ w V R² / Σ w V`` where the node holds solid,
@@ -202,7 +202,7 @@ def seepage_force(
     fx_out: np.ndarray,
     fz_out: np.ndarray,
 ) -> None:
-    """Seepage force F = −V ∇P' / (1 − φ) on each mobile grain (PHYSICS.md §2, last term).
+    """Seepage force F = −V ∇P' / (1 − φ) on each mobile grain (docs/physics.md §2, last term).
 
     ``∇P'`` and ``φ`` are interpolated bilinearly from the nodal fields ``grad_x``,
     ``grad_z`` and ``porosity`` (flat, row-major) to the grain centre, with the weights of

@@ -1,4 +1,4 @@
-"""The drained compaction-front theory as a model (`model: front`, PHYSICS.md §4)."""
+"""The drained compaction-front theory as a model (`model: front`, docs/physics.md §4)."""
 
 from liqsim.front.calibration import DeltaPhiFit, fit_delta_phi, load_calibration
 from liqsim.front.run import FrontRun, resolve_front_spec, run_front

@@ -132,7 +132,7 @@ def sample_fields(
     solid = np.diff(c_edges, axis=1)  # solid volume per area in each sub-layer (m)
     porosity = 1.0 - solid / grid.dz
 
-    # settling part of each sub-layer: the solid above the front (PHYSICS.md §4)
+    # settling part of each sub-layer: the solid above the front (docs/physics.md §4)
     c_set = np.where(edges[None, :] > front[:, None], c_edges - c_front, 0.0)
     settling = np.where(active[:, None], np.diff(c_set, axis=1), 0.0)
     filled = solid > 1e-12 * grid.dz

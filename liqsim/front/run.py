@@ -213,7 +213,7 @@ class FrontRun:
             elif ev.duration is not None:
                 length += ev.duration
             elif ev.waveform != "record" and power["delta_phi"] > 0:
-                # `until` only: at most the time to sweep the whole layer (PHYSICS.md §4)
+                # `until` only: at most the time to sweep the whole layer (docs/physics.md §4)
                 phi_c = self.phi0 - power["delta_phi"]
                 sweep = self.height * power["delta_phi"] / ((1 - phi_c) * self.u_terminal)
                 length += spec.front.t_i + sweep
@@ -499,7 +499,7 @@ def run_front(spec: RunSpec, out_path: str | Path | None = None) -> Path:
     Returns
     -------
     Path
-        The NetCDF result file (INTERFACES.md contract, `completed = 1`).
+        The NetCDF result file (docs/interfaces.md contract, `completed = 1`).
 
     Raises
     ------

@@ -98,7 +98,7 @@ def motion_for(
 
 
 def seismic_power(motion: Motion, grain_density: float) -> dict[str, float]:
-    """PGV, PGA, energy density e = ρs PGV²/4 and seismic power Sp = e f (PHYSICS.md §4).
+    """PGV, PGA, energy density e = ρs PGV²/4 and seismic power Sp = e f (docs/physics.md §4).
 
     Harmonic events: PGV = Aω, PGA = Aω². Records: PGV and PGA are the peaks of the table's
     velocity and acceleration and f the peak of the velocity spectrum, the rule

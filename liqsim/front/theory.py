@@ -1,4 +1,4 @@
-"""Drained compaction-front kinematics (PHYSICS.md §4): porosity profiles, front, surface, water.
+"""Drained compaction-front kinematics (physics §4): porosity profiles, front, surface, water.
 
 The layer is a piecewise-constant porosity profile. During a shaking event the front rises
 from `z_start`; everything above it (the liquefied column, and any dry grains resting on it)
@@ -6,7 +6,7 @@ settles as one at the terminal velocity u_szC, so material interfaces above the 
 down rigidly and the front eats into them. Mass conservation across the front, for material
 of porosity φ_a compacted to φc, gives the lab-frame front speed
 
-    u_front = (1 − φ_a)/(φ_a − φc) · u_szC                     (PHYSICS.md §4)
+    u_front = (1 − φ_a)/(φ_a − φc) · u_szC                     (docs/physics.md §4)
 
 and, in the frame of the settling material (material height ζ = z + u_szC τ), the speed
 u_szC (1 − φc)/(φ_a − φc). Material already at or below φc is not compacted and the front

@@ -1,4 +1,4 @@
-"""The grain-grain contact law, pointwise: one function a reader can check against PHYSICS.md §2."""
+"""The grain-grain contact law, pointwise: one function a reader can check against physics §2."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from numba import njit
 def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, mu, dt):
     """Normal and tangential force magnitudes of one contact, and its new tangential history.
 
-    PHYSICS.md §2:
+    docs/physics.md §2:
       F_n = k_n δ − γ m_eff v_n, clamped to F_n ≥ 0 (no attraction); here `vn` is the approach
       speed (−v_n, positive when the grains close in), so F_n = k_n δ + γ m_eff vn.
       γ follows the m_eff convention (γ = 2.16e5 s⁻¹, k_n = 1e8 N/m, mean grains: the

@@ -1,4 +1,4 @@
-"""Closed-form binary collision of the linear spring-dashpot law (PHYSICS.md §2).
+"""Closed-form binary collision of the linear spring-dashpot law (docs/physics.md §2).
 
 Overlap δ obeys m_eff δ'' = −F_n with F_n = k_n δ + γ m_eff δ' while F_n > 0 (γ applied to
 the effective mass). Without the F_n ≥ 0 clamp the classic result is t_c = π/ω and

@@ -1,6 +1,6 @@
 """DEM time stepping: forces over the neighbour list and velocity-Verlet, many steps per call.
 
-Plain array functions (ARCHITECTURE.md habit 2): indices [0, n_mobile) are mobile grains,
+Plain array functions (docs/architecture.md habit 2): indices [0, n_mobile) are mobile grains,
 [n_mobile, n_total) the glued wall half-grains (infinite mass, no rotation, z = 0).
 Rotation is about the y axis (out of the x-z plane): a point at offset (ox, oz) from the
 centre moves at ω (oz, −ox), and a force F there gives the torque oz F_x − ox F_z.
@@ -26,7 +26,7 @@ MIN_GRAINS_PER_THREAD = 1000
 def immersed_volume(z, r, volume, water_level):
     """Volume of a sphere below the water level: the full volume, a cap, or zero.
 
-    Spherical cap of height h = water_level − (z − r): V = π h² (3r − h) / 3 (PHYSICS.md §1).
+    Spherical cap of height h = water_level − (z − r): V = π h² (3r − h) / 3 (docs/physics.md §1).
     """
     h = water_level - (z - r)
     if h <= 0.0:
@@ -74,7 +74,7 @@ def _chunk_forces(
 ):  # fmt: skip
     """Forces of the grains lo..hi−1 and of their pairs; returns the largest overlap / radius.
 
-    m du/dt = m g − V_imm ρ_f g + Σ_j F_ij + F_ext (PHYSICS.md §2; F_ext is the seepage force).
+    m du/dt = m g − V_imm ρ_f g + Σ_j F_ij + F_ext (docs/physics.md §2; F_ext is the seepage force).
     Reactions on grains j ≥ hi are stored per contact in (cfx, cfz, ctq) for `_add_cross`.
     Forces on wall grains are not accumulated (the wall's motion is prescribed).
     """

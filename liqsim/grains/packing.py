@@ -95,7 +95,7 @@ def settle(model, tol: float, min_time: float, max_time: float) -> float:
 def prepare_packing(
     spec: RunSpec, progress: Callable[[str], None] | None = None
 ) -> tuple[GrainState, dict]:
-    """Build a settled, shaken and relaxed packing for `spec` (dry, PHYSICS.md §5).
+    """Build a settled, shaken and relaxed packing for `spec` (dry, docs/physics.md §5).
 
     Returns
     -------
@@ -184,7 +184,7 @@ def kinetic_energy_tolerance(spec: RunSpec, n_grains: int) -> float:
 
 
 def fill_fluid(model, spec: RunSpec) -> float:
-    """Let a dry packing relax under buoyancy after the fluid is filled in (PHYSICS.md §5 B).
+    """Let a dry packing relax under buoyancy after the fluid is filled in (docs/physics.md §5 B).
 
     The contacts of a dry packing carry the dry weight; with buoyancy they unload
     elastically. Returns the simulated relaxation time (not part of the run's clock).

@@ -1,4 +1,4 @@
-"""The bottom wall of glued half-grains and its horizontal motion (PHYSICS.md §1)."""
+"""The bottom wall of glued half-grains and its horizontal motion (docs/physics.md §1)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The one table of result-file variables: name, dimensions, units, long_name.
 
 It drives the NetCDF writer, the docs (docs/result_file.md) and the contract test, so a
-variable is declared exactly once (ARCHITECTURE.md habit 6).
+variable is declared exactly once (docs/architecture.md habit 6).
 """
 
 from __future__ import annotations
@@ -87,7 +87,7 @@ VARIABLES = (
     ),
 )
 
-# global attributes every result file carries (INTERFACES.md)
+# global attributes every result file carries (docs/interfaces.md)
 GLOBAL_ATTRIBUTES = (
     "liqsim_version",
     "config",

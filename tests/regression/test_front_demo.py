@@ -21,6 +21,6 @@ def test_front_demo_liquefies_with_a_rising_front(tmp_path):
                                    "u_terminal", "max_pressure_ratio", "t_i", "t_f")})  # fmt: skip
     assert summary["liquefied"] is True
     assert summary["max_pressure_ratio"] > 0.9
-    # above the front the grains settle at the drained terminal velocity (PHYSICS.md §4)
+    # above the front the grains settle at the drained terminal velocity (docs/physics.md §4)
     assert summary["settling_velocity"] == pytest.approx(summary["u_terminal"], rel=0.10)
     assert summary["front_velocity"] is not None and summary["front_velocity"] > 0

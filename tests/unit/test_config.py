@@ -26,7 +26,7 @@ def test_defaults_are_valid_and_scene_a_like():
     spec = build_spec({})
     assert spec.layer.width == 0.8 and spec.contact.kn == 1e8
     d = derive(spec)
-    # PHYSICS.md §7: t_col,min ≈ 2.7e-6 s, dt ≈ 2.7e-7 s
+    # docs/physics.md §7: t_col,min ≈ 2.7e-6 s, dt ≈ 2.7e-7 s
     assert d.t_col == pytest.approx(2.66e-6, rel=0.01)
     assert d.dt == pytest.approx(0.1 * d.t_col)
     # ≈ 2,400 grains for scene A

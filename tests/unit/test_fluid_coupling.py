@@ -45,7 +45,7 @@ def test_packing_at_rest_or_shaken_rigidly_makes_no_pressure() -> None:
 @pytest.mark.parametrize("scheme", ["quasi_static", "backward_euler"])
 def test_uniform_settling_gives_the_drained_gradient(scheme: str) -> None:
     """Mobile grains settling at u over a resting wall: between the wall row and the surface
-    the pressure gradient is u η/κ (PHYSICS.md §4, u_sz = (κ/η) ∂P'/∂z), κ the lattice's
+    the pressure gradient is u η/κ (docs/physics.md §4, u_sz = (κ/η) ∂P'/∂z), κ the lattice's
     Kozeny–Carman value. Quasi-static: rel. 1e-10; backward Euler after 12 updates of
     1e-4 s: rel. 1e-6 (the slowest mode, λ1 ≈ (π/2H)² D ≈ 3e4 s⁻¹, decays by
     (1 + λ1 Δt)⁻¹ ≈ 0.25 per update, so the start-up transient is down to ~1e-7)."""

@@ -18,7 +18,7 @@ def test_formula_against_hand_values() -> None:
 
 
 def test_scene_a_kappa0() -> None:
-    """PHYSICS.md §3: κ0 = α ⟨r⟩² φ0³/(1 − φ0)²; α = 1e-5, ⟨r⟩ = 5 mm, φ0 = 0.434."""
+    """docs/physics.md §3: κ0 = α ⟨r⟩² φ0³/(1 − φ0)²; α = 1e-5, ⟨r⟩ = 5 mm, φ0 = 0.434."""
     k0 = kozeny_carman(0.434, 0.005**2, 1e-5)
     assert k0 == pytest.approx(1e-5 * 2.5e-5 * 0.434**3 / 0.566**2, rel=1e-14)
     assert 6e-11 < k0 < 7e-11

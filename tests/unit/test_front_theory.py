@@ -13,7 +13,7 @@ from liqsim.front.theory import Profile, trajectory
 
 H, PHI0, DPHI, U = 5.0, 0.40, 0.004, 4.8e-4
 PHI_C = PHI0 - DPHI
-U_FRONT = (1 - PHI0) / DPHI * U  # PHYSICS.md §4
+U_FRONT = (1 - PHI0) / DPHI * U  # docs/physics.md §4
 
 
 def test_profile_cumulative_split_merge():
@@ -52,7 +52,7 @@ def test_front_from_z0_leaves_base_untouched():
 
 
 def test_water_table_times_match_physics():
-    """PHYSICS.md §4: water at the surface after (H − WL0)/(u_fz + u_szC); front meets the
+    """docs/physics.md §4: water at the surface after (H − WL0)/(u_fz + u_szC); front meets the
     water level after (WL0 − z0)/(u_front − u_fz)."""
     u_fz = (1 - PHI0) / PHI0 * U
     for wl in (3.0, 4.99):

@@ -69,7 +69,7 @@ def test_config_starts_with_what_and_cost(path):
     assert len(head) >= 3, f"{path.name}: no header comment"
     if path.name.startswith(("scene_", "sweep_")):
         text = " ".join(head)
-        assert "Cost" in text and "PHYSICS.md" in text
+        assert "Cost" in text and "docs/physics.md" in text
 
 
 @pytest.mark.parametrize("path", SWEEPS, ids=lambda p: p.name)
@@ -91,7 +91,7 @@ def _cases(name):
 
 
 def test_scene_b_cases_are_the_papers():
-    # PHYSICS.md §5 B: amplitude (cm), frequency (Hz)
+    # docs/physics.md §5 B: amplitude (cm), frequency (Hz)
     table = {
         "s1": (0.0431, 5.38), "s2": (0.0431, 7.61), "s3": (0.0431, 9.32),
         "s4": (0.0431, 10.77), "s5": (0.0431, 12.04), "s6": (0.0431, 13.19),

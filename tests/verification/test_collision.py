@@ -97,5 +97,5 @@ def test_clamped_theory_matches_direct_integration():
     th = collision(KN, GAMMA, m_eff)
     assert sol.t_events[0][0] == pytest.approx(th["duration"], rel=1e-5)
     assert -sol.y_events[0][0][1] == pytest.approx(th["restitution"], rel=1e-5)
-    # the unclamped restitution quoted in PHYSICS.md for mean grains
+    # the unclamped restitution quoted in docs/physics.md for mean grains
     assert th["restitution_unclamped"] == pytest.approx(0.39, abs=0.01)

@@ -2,7 +2,7 @@
 
 A 20 cm wide, 10 cm high column (soft contacts, k_n = 1e5 N/m) shaken at Γ = 0.25
 (A = 0.431 mm, 12 Hz, the 2020 paper's small amplitude), κ0 = 6.1e-11 m², De ≈ 8e-4.
-PHYSICS.md §4: in the drained limit the grains settle at u_sz = (κ0/η) ∂P'/∂z, and where
+docs/physics.md §4: in the drained limit the grains settle at u_sz = (κ0/η) ∂P'/∂z, and where
 the layer is liquefied (P' ≈ σ0) at the terminal velocity u_szC.
 """
 

@@ -1,4 +1,4 @@
-"""`model: front` runs of a 5 m layer of real sand against PHYSICS.md §4 in closed form.
+"""`model: front` runs of a 5 m layer of real sand against docs/physics.md §4 in closed form.
 
 The front model is exact kinematics, so most checks hold to rounding; the issue's 3 %
 settlement tolerance is asserted and the measured error printed (`pytest -s`).
@@ -166,7 +166,7 @@ def test_fields_are_drained_theory(tmp_path):
 
 @pytest.mark.parametrize("water_level", [3.0, 4.99])
 def test_water_table_below_surface(tmp_path, water_level):
-    """PHYSICS.md §4: compaction ends when the front meets the water level, after
+    """docs/physics.md §4: compaction ends when the front meets the water level, after
     (WL0 − z0)/(u_front − u_fz), or when the water reaches the surface, after
     (H − WL0)/(u_fz + u_szC), whichever comes first (both before the shaking ends here)."""
     spec = field_spec([shake(120.0)], fluid={"water_level": water_level})
