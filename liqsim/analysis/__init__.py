@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+from liqsim.analysis.files import analyze_file
 from liqsim.analysis.front import (
     FrontFit,
     fit_front,
@@ -11,7 +12,8 @@ from liqsim.analysis.front import (
     smoothed_settling,
 )
 from liqsim.analysis.options import AnalysisOptions
-from liqsim.analysis.summary import Analysis, analyze, analyze_dataset, analyze_file, to_jsonable
+from liqsim.analysis.results import Analysis
+from liqsim.analysis.summary import analyze, analyze_dataset, to_jsonable
 from liqsim.analysis.theory import front_velocity_theory, theory_pressure
 
 

@@ -15,7 +15,7 @@ from liqsim.errors import LiqsimError
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-    from liqsim.analysis.summary import Analysis
+    from liqsim.analysis.results import Analysis
 
 TIME_LABEL = "time t (s)"
 HEIGHT_LABEL = "height z (m)"

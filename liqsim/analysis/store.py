@@ -13,7 +13,7 @@ import numpy as np
 from liqsim.errors import LiqsimError
 
 if TYPE_CHECKING:
-    from liqsim.analysis.summary import Analysis
+    from liqsim.analysis.results import Analysis
 
 GROUP = "analysis"
 _ATTRIBUTE_LIMIT = 48_000

@@ -2,18 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import math
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from liqsim.analysis.compaction import (
-    PorosityJump,
-    SettlementFit,
     initial_porosity,
     porosity_jump,
     settlement_break,
@@ -35,7 +30,8 @@ from liqsim.analysis.indicators import (
     window_max,
 )
 from liqsim.analysis.options import AnalysisOptions
-from liqsim.analysis.record import Record, open_result, record_from_dataset
+from liqsim.analysis.record import record_from_dataset
+from liqsim.analysis.results import Analysis, EventAnalysis
 from liqsim.analysis.shaking import (
     ScheduleEvent,
     parse_schedule,
@@ -49,44 +45,6 @@ from liqsim.analysis.theory import (
     profile_times,
 )
 from liqsim.errors import LiqsimError
-
-
-@dataclass
-class EventAnalysis:
-    """Everything measured for one shaking event."""
-
-    event: ScheduleEvent
-    t_stop: float  # start of the next shaking event, or the end of the record
-    fit: FrontFit
-    settlement: SettlementFit
-    porosity: PorosityJump
-    region: np.ndarray
-    summary: dict[str, Any]
-
-
-@dataclass
-class Analysis:
-    """The result of `analyze`: the arrays behind the figures and the summary dict."""
-
-    record: Record
-    options: AnalysisOptions
-    schedule: list[ScheduleEvent]
-    front_height: np.ndarray  # centred time window (what the fits use)
-    front_height_online: np.ndarray  # causal, as the engine's stop condition sees it
-    settling: np.ndarray  # smoothed normalised settling velocity (time, z)
-    pressure_ratio: np.ndarray  # smoothed P'/sigma0 (time, z), NaN where guarded
-    events: list[EventAnalysis] = field(default_factory=list)
-    primary: int | None = None
-    profiles: dict[str, Any] = field(default_factory=dict)
-    summary: dict[str, Any] = field(default_factory=dict)
-
-    def front_fit_curve(self) -> np.ndarray:
-        """Fitted front line of every event on the time axis (NaN outside [t_i, t_f])."""
-        out = np.full(self.record.time.shape, np.nan)
-        for ev in self.events:
-            line = ev.fit.line(self.record.time)
-            out = np.where(np.isfinite(line), line, out)
-        return out
 
 
 def _value_at(time: np.ndarray, series: np.ndarray, t: float) -> float:
@@ -392,57 +350,3 @@ def analyze_dataset(ds: xr.Dataset, options: AnalysisOptions | None = None) -> d
         See `analyze`.
     """
     return analyze(ds, options).summary
-
-
-def analyze_file(
-    path: str | Path,
-    json_path: str | Path | None = None,
-    plots_dir: str | Path | None = None,
-    options: AnalysisOptions | None = None,
-) -> dict[str, Any]:
-    """Analyse a result file, store the front trajectory and summary in it, and report.
-
-    The file gains (or has replaced) an `analysis` group: `front_height(time)` (centred
-    window), `front_height_online(time)` (causal, the stop condition's view), `front_fit(time)`
-    and the summary as attributes and as `summary_json`. Running it twice gives the same file
-    content. The root group is not touched.
-
-    Parameters
-    ----------
-    path : str or Path
-        Result file (NetCDF4).
-    json_path : str or Path, optional
-        Where to write the summary as JSON.
-    plots_dir : str or Path, optional
-        Directory for the PNG figures (created if missing).
-    options : AnalysisOptions, optional
-
-    Returns
-    -------
-    dict
-        The summary (as `analyze_dataset`), plus `file`, `stored` and `figures`.
-
-    Raises
-    ------
-    LiqsimError
-        Missing or unreadable file, contract violations, unwritable outputs.
-    """
-    from liqsim.analysis.store import write_analysis
-
-    ds = open_result(path)
-    analysis = analyze(ds, options)
-    summary = dict(analysis.summary)
-    summary["file"] = str(path)
-    summary["stored"] = write_analysis(path, analysis)
-    if plots_dir is not None:
-        from liqsim.analysis.figures import make_figures
-
-        summary["figures"] = [str(p) for p in make_figures(analysis, plots_dir)]
-    if json_path is not None:
-        try:
-            Path(json_path).write_text(json.dumps(summary, indent=2) + "\n")
-        except OSError as exc:
-            raise LiqsimError(
-                f"Could not write the JSON summary to `{json_path}`: {exc}."
-            ) from None
-    return summary
