@@ -17,7 +17,10 @@ import numpy as np
 
 from liqsim.config import build_spec
 from liqsim.config.schema import RunSpec
-from liqsim.grains.packing import (
+from liqsim.grains.state import GrainState
+from liqsim.model import Model
+from liqsim.output.packing_io import read_packing, write_packing
+from liqsim.preparation import (
     cache_dir,
     fill_fluid,
     kinetic_energy_tolerance,
@@ -25,9 +28,6 @@ from liqsim.grains.packing import (
     packing_key,
     settle,
 )
-from liqsim.grains.state import GrainState
-from liqsim.model import Model
-from liqsim.output.packing_io import read_packing, write_packing
 
 # (width, height) of the benchmark scenes (docs/physics.md §5)
 SCENES = {

@@ -126,8 +126,8 @@ def prepare(
 ):
     """Build a settled packing for a spec and save it (also into the packing cache)."""
     from liqsim.config import load_spec
-    from liqsim.grains.packing import load_or_prepare
     from liqsim.output.packing_io import write_packing
+    from liqsim.preparation import load_or_prepare
 
     spec = load_spec(config, set_)
     state, info, _ = load_or_prepare(spec, lambda m: typer.echo(m, err=True))

@@ -10,22 +10,21 @@ import numba
 import numpy as np
 
 from liqsim.config.derived import (
-    GRAVITY,
-    collision_time,
     contact_damping,
     contact_stiffness,
+    grain_sizes,
     kappa0_alpha,
-    sphere_mass,
     time_step,
 )
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import InstabilityError, SpecError
 from liqsim.grains.diagnostics import contact_stress_planes, layer_scalars, sublayer_fields
-from liqsim.grains.distribution import diameter_range
 from liqsim.grains.kernels import advance, forces_once
 from liqsim.grains.neighbors import build_neighbor_list
 from liqsim.grains.state import GrainState
 from liqsim.grains.wall import REST, WAVEFORM_CODES, wall_motion
+from liqsim.scales import GRAVITY, collision_time, diameter_range, sphere_mass
+from liqsim.scales import drag_relaxation_time as relaxation_time
 
 # Verlet-list skin in mean grain diameters (see docs/performance.md for the choice)
 SKIN_DIAMETERS = 0.1
@@ -39,7 +38,7 @@ OVERLAP_LIMIT = 0.5
 
 def drag_relaxation_time(spec: RunSpec, kappa0: float, phi0: float) -> float:
     """τ = κ0 ρ_s (1 − φ0)/η: how fast a grain reaches its settling speed (docs/physics.md §4)."""
-    return kappa0 * spec.grains.density * (1.0 - phi0) / spec.fluid.viscosity
+    return relaxation_time(kappa0, spec.grains.density, phi0, spec.fluid.viscosity)
 
 
 def coupling_interval(spec: RunSpec, dt: float, kappa0: float, phi0: float) -> int:
@@ -99,7 +98,9 @@ class Model:
         self.gamma = contact_damping(spec)
         self.mu = spec.contact.friction
         self.d_mean = spec.grains.diameter.mean
-        self.m_min = sphere_mass(diameter_range(spec.grains.diameter)[0], spec.grains.density)
+        self.m_min = sphere_mass(
+            diameter_range(grain_sizes(spec.grains.diameter))[0], spec.grains.density
+        )
         self.skin = SKIN_DIAMETERS * self.d_mean
         self.t = 0.0
         self.event = WallEvent()

@@ -30,17 +30,18 @@ from liqsim.checkpointing import (
     resumable_checkpoint,
     spec_differences,
 )
-from liqsim.config.derived import GRAVITY, derive
+from liqsim.config.derived import derive
 from liqsim.config.loading import spec_to_yaml
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
-from liqsim.grains.packing import fill_fluid, load_or_prepare
 from liqsim.grains.records import load_record
 from liqsim.grains.state import GrainState
 from liqsim.model import Model
 from liqsim.output.checkpoint import checkpoint_path
 from liqsim.output.netcdf import ResultWriter
+from liqsim.preparation import fill_fluid, load_or_prepare
 from liqsim.progress import Progress, stderr_line
+from liqsim.scales import GRAVITY
 from liqsim.stops import FrontStop, StopEvent, check_instability
 
 __all__ = [

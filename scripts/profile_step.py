@@ -15,8 +15,8 @@ import numpy as np
 from liqsim.bench import prepared_state, scene_spec
 from liqsim.grains.kernels import forces_once
 from liqsim.grains.neighbors import build_neighbor_list
-from liqsim.grains.packing import fill_fluid
 from liqsim.model import Model
+from liqsim.preparation import fill_fluid
 
 
 def main() -> None:

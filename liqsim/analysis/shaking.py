@@ -9,8 +9,7 @@ from typing import Any
 import numpy as np
 
 from liqsim.errors import LiqsimError
-
-GRAVITY = 9.81
+from liqsim.scales import GRAVITY
 
 
 @dataclass

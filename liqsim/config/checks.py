@@ -19,12 +19,14 @@ from liqsim.config.derived import (
     contact_stiffness,
     derive,
     estimated_grains,
+    grain_sizes,
     kappa0_alpha,
     sphere_mass,
     time_step,
 )
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
+from liqsim.scales import diameter_moment, diameter_range
 
 # dt_factor above which contacts are resolved by fewer than ~15 steps (docs/verification.md)
 SAFE_DT_FACTOR = 0.2
@@ -221,11 +223,10 @@ def derived_problems(spec: RunSpec) -> str | None:
 
 
 def _derived_problems(spec: RunSpec) -> str | None:
-    from liqsim.grains.distribution import diameter_moment, diameter_range
-
     try:
-        d_range = diameter_range(spec.grains.diameter)
-        moments = [diameter_moment(spec.grains.diameter, k) for k in (2, 3)]
+        sizes = grain_sizes(spec.grains.diameter)
+        d_range = diameter_range(sizes)
+        moments = [diameter_moment(sizes, k) for k in (2, 3)]
     except (ArithmeticError, ValueError, TypeError) as exc:
         return f"The grain sizes of `grains.diameter` cannot be evaluated ({exc})."
     if not all(math.isfinite(m) and m > 0 for m in [*d_range, *moments]):

@@ -9,11 +9,50 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from liqsim.config.schema import RunSpec, ShakeEvent
-from liqsim.grains.contact_theory import collision, damping_for_restitution
-from liqsim.grains.distribution import diameter_moment, diameter_range
+from liqsim.config.schema import Diameter, RunSpec, ShakeEvent
+from liqsim.scales import (
+    GRAVITY,
+    GrainSizes,
+    alpha_from_permeability,
+    collision,
+    collision_time,
+    damping_for_restitution,
+    deborah_number,
+    diameter_moment,
+    diameter_range,
+    drag_relaxation_time,
+    permeability_from_alpha,
+    pressure_diffusivity,
+    sphere_mass,
+)
+from liqsim.scales import terminal_velocity as terminal_velocity_of
 
-GRAVITY = 9.81
+__all__ = [
+    "ASSUMED_THROUGHPUT",
+    "FLUID_NODE_SECONDS",
+    "FLUID_UPDATE_SECONDS",
+    "FRONT_WIDTH_DIAMETERS",
+    "GRAVITY",
+    "NOMINAL_PHI0",
+    "Derived",
+    "alpha_from_permeability",
+    "collision_time",
+    "contact_damping",
+    "contact_stiffness",
+    "deborah",
+    "derive",
+    "estimated_grains",
+    "first_frequency",
+    "fluid_seconds",
+    "grain_sizes",
+    "kappa0_alpha",
+    "mean_grain_mass",
+    "permeability_from_alpha",
+    "schedule_duration",
+    "sphere_mass",
+    "terminal_velocity",
+    "time_step",
+]
 # nominal porosity of a settled monolayer, used before a packing exists (docs/physics.md §3)
 NOMINAL_PHI0 = 0.434
 # compaction-front width in mean diameters for the Deborah number (docs/physics.md §4)
@@ -23,13 +62,9 @@ FRONT_WIDTH_DIAMETERS = 20.0
 ASSUMED_THROUGHPUT = 3.0e7
 
 
-def sphere_mass(diameter: float, density: float) -> float:
-    return density * math.pi * diameter**3 / 6.0
-
-
-def collision_time(m_min: float, kn: float) -> float:
-    """t_col = sqrt(m_min / k_n) (docs/physics.md §2)."""
-    return math.sqrt(m_min / kn)
+def grain_sizes(d: Diameter) -> GrainSizes:
+    """The spec's `grains.diameter` as the plain numbers grain code and `liqsim.scales` take."""
+    return GrainSizes(d.distribution, d.mean, d.std, d.min, d.max)
 
 
 def contact_stiffness(spec: RunSpec) -> tuple[float, float]:
@@ -42,7 +77,7 @@ def time_step(spec: RunSpec) -> float:
     """Δt = dt_factor · t_col,min unless `time.dt` is given (t_col with the softened k_n)."""
     if spec.time.dt is not None:
         return spec.time.dt
-    dmin, _ = diameter_range(spec.grains.diameter)
+    dmin, _ = diameter_range(grain_sizes(spec.grains.diameter))
     kn, _ = contact_stiffness(spec)
     return spec.time.dt_factor * collision_time(sphere_mass(dmin, spec.grains.density), kn)
 
@@ -61,16 +96,8 @@ def contact_damping(spec: RunSpec) -> float:
 
 
 def mean_grain_mass(spec: RunSpec) -> float:
-    return spec.grains.density * math.pi * diameter_moment(spec.grains.diameter, 3) / 6.0
-
-
-def permeability_from_alpha(alpha: float, mean_radius: float, phi0: float) -> float:
-    """κ0 = α ⟨r⟩² φ0³/(1 − φ0)² (Kozeny-Carman, docs/physics.md §3)."""
-    return alpha * mean_radius**2 * phi0**3 / (1.0 - phi0) ** 2
-
-
-def alpha_from_permeability(kappa0: float, mean_radius: float, phi0: float) -> float:
-    return kappa0 * (1.0 - phi0) ** 2 / (mean_radius**2 * phi0**3)
+    sizes = grain_sizes(spec.grains.diameter)
+    return spec.grains.density * math.pi * diameter_moment(sizes, 3) / 6.0
 
 
 def kappa0_alpha(spec: RunSpec, phi0: float) -> tuple[float, float]:
@@ -89,7 +116,7 @@ def kappa0_alpha(spec: RunSpec, phi0: float) -> tuple[float, float]:
 def terminal_velocity(spec: RunSpec, kappa0: float, phi0: float) -> float:
     """u_szC = (κ0/η)(1 − φ0)(ρ_s − ρ_f) g, magnitude (docs/physics.md §4)."""
     f = spec.fluid
-    return kappa0 / f.viscosity * (1 - phi0) * (spec.grains.density - f.density) * GRAVITY
+    return terminal_velocity_of(kappa0, f.viscosity, phi0, spec.grains.density, f.density)
 
 
 def first_frequency(spec: RunSpec) -> float | None:
@@ -106,7 +133,7 @@ def deborah(spec: RunSpec, kappa0: float, phi0: float, height: float) -> float |
         return None
     w = FRONT_WIDTH_DIAMETERS * spec.grains.diameter.mean
     fl = spec.fluid
-    return height * w * fl.compressibility * fl.viscosity * phi0 * f / kappa0
+    return deborah_number(height, w, fl.compressibility, fl.viscosity, phi0, f, kappa0)
 
 
 def schedule_duration(spec: RunSpec) -> float:
@@ -123,7 +150,7 @@ def schedule_duration(spec: RunSpec) -> float:
 def estimated_grains(spec: RunSpec, phi0: float = NOMINAL_PHI0) -> int:
     """Mobile grains needed for a layer of `layer.height` at porosity φ0 (monolayer)."""
     d = spec.grains.diameter
-    v_mean = math.pi * diameter_moment(d, 3) / 6.0
+    v_mean = math.pi * diameter_moment(grain_sizes(d), 3) / 6.0
     solid = (1 - phi0) * spec.layer.width * spec.layer.height * d.mean
     return max(1, int(round(solid / v_mean)))
 
@@ -137,7 +164,7 @@ def fluid_seconds(spec: RunSpec, steps: int, dt: float, kappa0: float, phi0: flo
     """Estimated wall time of the pressure updates of a dpp run at the `auto` cadence."""
     if spec.fluid.mode != "dpp":
         return 0.0
-    tau = kappa0 * spec.grains.density * (1.0 - phi0) / spec.fluid.viscosity
+    tau = drag_relaxation_time(kappa0, spec.grains.density, phi0, spec.fluid.viscosity)
     k = spec.fluid.update_interval
     interval = max(1, int(0.5 * tau / dt)) if k == "auto" else int(k)
     dx = spec.fluid.grid_spacing * spec.grains.diameter.mean
@@ -180,7 +207,7 @@ def derive(
 ) -> Derived:
     """All derived numbers of a spec; φ0, N, κ0 and α from the packing and grid when known."""
     phi0 = NOMINAL_PHI0 if phi0 is None else phi0
-    dmin, _ = diameter_range(spec.grains.diameter)
+    dmin, _ = diameter_range(grain_sizes(spec.grains.diameter))
     m_min = sphere_mass(dmin, spec.grains.density)
     kn, _ = contact_stiffness(spec)
     t_col = collision_time(m_min, kn)
@@ -197,7 +224,7 @@ def derive(
     kappa0 = k0_spec if kappa0 is None else kappa0
     alpha = alpha_spec if alpha is None else alpha
     fl = spec.fluid
-    diffusivity = kappa0 / (fl.compressibility * fl.viscosity * phi0)
+    diffusivity = pressure_diffusivity(kappa0, fl.compressibility, fl.viscosity, phi0)
     dx = fl.grid_spacing * spec.grains.diameter.mean
     sim_time = schedule_duration(spec)
     steps = int(math.ceil(sim_time / dt))

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from liqsim import __version__
-from liqsim.config.derived import GRAVITY, deborah, kappa0_alpha, terminal_velocity
+from liqsim.config.derived import deborah, grain_sizes, kappa0_alpha, terminal_velocity
 from liqsim.config.loading import spec_to_yaml
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
@@ -20,9 +20,9 @@ from liqsim.front.calibration import DeltaPhiFit, load_calibration
 from liqsim.front.fields import Grid, Material, initial_sigma0, output_grid, sample_fields
 from liqsim.front.shaking import motion_for, seismic_power
 from liqsim.front.theory import Profile, Trajectory, trajectory
-from liqsim.grains.distribution import diameter_moment
 from liqsim.output.netcdf import ResultWriter
 from liqsim.output.variables import VARIABLES
+from liqsim.scales import GRAVITY, diameter_moment
 
 # largest result file the front model writes before asking for a coarser grid (bytes)
 MAX_FILE_BYTES = 4e9
@@ -184,7 +184,7 @@ class FrontRun:
             gravity=GRAVITY,
             u_settle=self.u_terminal,
             slab=spec.layer.width * d.mean,
-            grain_volume=math.pi * diameter_moment(d, 3) / 6.0,
+            grain_volume=math.pi * diameter_moment(grain_sizes(d), 3) / 6.0,
         )
         wl = spec.fluid.water_level
         self.water0 = None if wl == "top" or float(wl) >= self.height else float(wl)

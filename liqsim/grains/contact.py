@@ -15,7 +15,7 @@ def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, mu, dt):
       F_n = k_n δ − γ m_eff v_n, clamped to F_n ≥ 0 (no attraction); here `vn` is the approach
       speed (−v_n, positive when the grains close in), so F_n = k_n δ + γ m_eff vn.
       γ follows the m_eff convention (γ = 2.16e5 s⁻¹, k_n = 1e8 N/m, mean grains: the
-      unclamped restitution is ≈ 0.39; see liqsim.grains.contact_theory for the clamped one).
+      unclamped restitution is ≈ 0.39; see liqsim.scales for the clamped one).
       Cundall-Strack: ξ ← ξ + v_t Δt, F_t = −k_t ξ, capped at μ F_n; when sliding, ξ is
       rescaled to the cap (|ξ| = μ F_n / k_t).
 

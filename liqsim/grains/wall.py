@@ -7,8 +7,8 @@ import math
 import numpy as np
 from numba import njit
 
-from liqsim.config.schema import Diameter
 from liqsim.grains.distribution import sample_diameters
+from liqsim.scales import GrainSizes
 
 # waveform codes understood by the kernels
 REST = 0
@@ -18,7 +18,7 @@ RECORD = 3
 WAVEFORM_CODES = {"sine": SINE, "one_minus_cos": ONE_MINUS_COS, "record": RECORD}
 
 
-def make_wall(width: float, diameter: Diameter, rng: np.random.Generator):
+def make_wall(width: float, diameter: GrainSizes, rng: np.random.Generator):
     """Radii and x-positions of the wall half-grains, centres on z = 0.
 
     Diameters are drawn from the grains' distribution until they span the periodic width;

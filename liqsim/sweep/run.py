@@ -186,7 +186,7 @@ def make_backend(
     say : callable
         Progress lines.
     """
-    from liqsim.grains.packing import cache_dir
+    from liqsim.preparation import cache_dir
 
     cache_root = str(cache_dir().parent)
     if scheduler:

@@ -13,14 +13,14 @@ def packing_gate(spec: RunSpec) -> str | None:
     """The packing cache key a case waits on, None when it needs no prepared packing."""
     if spec.model != "dem" or spec.layer.packing:
         return None
-    from liqsim.grains.packing import packing_key
+    from liqsim.preparation import packing_key
 
     return packing_key(spec)
 
 
 def is_cached(key: str) -> bool:
     """Whether the packing cache holds this key (`load_or_prepare`'s file naming)."""
-    from liqsim.grains.packing import cache_dir
+    from liqsim.preparation import cache_dir
 
     return (cache_dir() / f"packing-{key}.h5").is_file()
 
@@ -34,7 +34,7 @@ def prepare_shared_packing(
     inputs, same outcome) and the next case with another key is tried. Returns the key
     now in the cache, or None.
     """
-    from liqsim.grains.packing import load_or_prepare
+    from liqsim.preparation import load_or_prepare
 
     for case in cases:
         key = packing_gate(case.spec) if case.spec is not None else None

@@ -10,8 +10,8 @@ from typer.testing import CliRunner
 
 from liqsim.cli import app
 from liqsim.config import build_spec, derive
-from liqsim.config.derived import alpha_from_permeability, permeability_from_alpha
 from liqsim.errors import LiqsimError
+from liqsim.scales import alpha_from_permeability, permeability_from_alpha
 
 runner = CliRunner()
 

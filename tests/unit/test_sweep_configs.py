@@ -128,7 +128,7 @@ def test_scene_c_pairs_and_schedule():
                 pgv = ev.amplitude * 2 * math.pi * ev.frequency
                 assert 2640 / 4 * pgv**2 * ev.frequency == pytest.approx(sp, rel=0.01)
     # scene C shakes scene B's layer: same packing
-    from liqsim.grains.packing import packing_key
+    from liqsim.preparation import packing_key
 
     b = load_spec(CONFIGS / "scene_b.yaml")
     assert packing_key(specs["low_high"]) == packing_key(b)

@@ -9,8 +9,8 @@ from conftest import tiny_spec_dict
 from liqsim.bench import tile
 from liqsim.config import build_spec
 from liqsim.grains.kernels import chunk_plan, compute_forces
-from liqsim.grains.packing import load_or_prepare
 from liqsim.model import Model
+from liqsim.preparation import load_or_prepare
 
 
 @pytest.fixture(scope="module")

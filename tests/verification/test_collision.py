@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from dem_helpers import KernelRun, pair
 
-from liqsim.grains.contact_theory import collision
+from liqsim.scales import collision
 
 KN = 1.0e8
 GAMMA = 2.16e5

@@ -42,7 +42,7 @@ def test_validate_warns_about_the_same_time_step(tmp_path):
 
 @pytest.fixture(scope="module")
 def packing():
-    from liqsim.grains.packing import load_or_prepare
+    from liqsim.preparation import load_or_prepare
 
     spec = build_spec(tiny_spec_dict(fluid={"mode": "dry"}))
     state, _, _ = load_or_prepare(spec)

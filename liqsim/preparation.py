@@ -1,4 +1,8 @@
-"""Packing preparation: place grains, sediment them dry, shake, relax; cache as HDF5."""
+"""Packing preparation: place grains, sediment them dry, shake, relax; cache as HDF5.
+
+The orchestration sits above the model (it runs `Model` dry); the pure pieces it uses
+(placement, trimming, the wall) are in liqsim.grains and take plain numbers.
+"""
 
 from __future__ import annotations
 
@@ -12,12 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from liqsim.config.derived import GRAVITY, estimated_grains, mean_grain_mass
+from liqsim.config.derived import GRAVITY, estimated_grains, grain_sizes, mean_grain_mass
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
-from liqsim.grains.distribution import diameter_range, sample_diameters
+from liqsim.grains.placement import initial_placement, trim_to_height
 from liqsim.grains.state import GrainState
 from liqsim.grains.wall import make_wall
+from liqsim.model import Model
 from liqsim.output.packing_io import read_packing, write_packing
 
 log = logging.getLogger(__name__)
@@ -48,27 +53,6 @@ def cache_dir() -> Path:
     root = os.environ.get("LIQSIM_CACHE")
     base = Path(root) if root else Path.home() / ".cache" / "liqsim"
     return base / "packings"
-
-
-def initial_placement(spec: RunSpec, rng: np.random.Generator):
-    """Grains on a loose lattice above the wall, no two overlapping, small random velocities."""
-    width = spec.layer.width
-    dist = spec.grains.diameter
-    _, dmax = diameter_range(dist)
-    # over-fill (porosity 0.40 rather than the ~0.43 a settled layer reaches) and trim the
-    # settled layer to `layer.height` afterwards
-    n = estimated_grains(spec, phi0=0.40)
-    diam = sample_diameters(dist, n, rng)
-    spacing = 1.05 * dmax
-    n_col = max(1, int(width / spacing))
-    pitch = width / n_col
-    n_row = math.ceil(n / n_col)
-    col = np.arange(n) % n_col
-    row = np.arange(n) // n_col
-    slack = np.maximum(pitch - diam, 0.0)
-    x = (col + 0.5) * pitch + rng.uniform(-0.4, 0.4, n) * slack
-    z = dmax + row * spacing
-    return x, z, 0.5 * diam, n_row
 
 
 def settle(model, tol: float, min_time: float, max_time: float) -> float:
@@ -105,13 +89,15 @@ def prepare_packing(
     info : dict
         ``porosity``, ``surface_height``, ``n_grains``, ``kinetic_energy``, timings (s).
     """
-    from liqsim.model import Model  # the model sits above grains/; imported lazily
-
     say = progress or (lambda msg: None)
     rng = np.random.default_rng(spec.seed)
     width = spec.layer.width
-    wall_r, wall_x = make_wall(width, spec.grains.diameter, rng)
-    x, z, r, n_row = initial_placement(spec, rng)
+    sizes = grain_sizes(spec.grains.diameter)
+    wall_r, wall_x = make_wall(width, sizes, rng)
+    # over-fill (porosity 0.40 rather than the ~0.43 a settled layer reaches) and trim the
+    # settled layer to `layer.height` afterwards
+    n_placed = estimated_grains(spec, phi0=0.40)
+    x, z, r, n_row = initial_placement(width, sizes, n_placed, rng)
     state = GrainState.new(x, z, r, wall_x, wall_r, width, spec.grains.density)
     n = state.n_mobile
     v0 = 0.05 * math.sqrt(GRAVITY * spec.grains.diameter.mean)
@@ -196,24 +182,6 @@ def fill_fluid(model, spec: RunSpec) -> float:
     model.t = t0
     model.steps_done = 0
     return elapsed
-
-
-def trim_to_height(state: GrainState, height: float) -> GrainState:
-    """Remove the mobile grains that stick out above `height`; the rest keep their motion."""
-    n = state.n_mobile
-    # a grain stays if at least half its radius is below the target height, so the mean
-    # surface (column tops) lands near `height`
-    keep = np.nonzero(state.z[:n] + 0.5 * state.r[:n] <= height)[0]
-    wall = np.arange(n, state.n_total)
-    idx = np.concatenate([keep, wall])
-    new = GrainState.new(
-        state.x[keep], state.z[keep], state.r[keep], state.wall_x0, state.r[wall],
-        state.width, state.density,
-    )  # fmt: skip
-    for name in ("vx", "vz", "w"):
-        getattr(new, name)[:] = getattr(state, name)[idx]
-    new.x[len(keep) :] = state.x[wall]
-    return new
 
 
 def load_or_prepare(
