@@ -122,14 +122,27 @@ def test_every_module_has_a_layer(graph):
         assert _layer(module) in ALLOWED
 
 
-def test_every_import_follows_the_layer_rule(graph):
-    bad = [
+def _violations(graph: dict[str, set[str]]) -> list[str]:
+    return [
         f"{m} ({_layer(m)}) imports {d} ({_layer(d)})"
         for m, deps in sorted(graph.items())
         for d in sorted(deps)
         if _layer(d) != _layer(m) and _layer(d) not in ALLOWED[_layer(m)]
     ]
-    assert bad == []
+
+
+def test_every_import_follows_the_layer_rule(graph):
+    assert _violations(graph) == []
+
+
+def test_the_rule_rejects_an_upward_arrow():
+    fake = {
+        "liqsim.grains.wall": {"liqsim.config.schema", "liqsim.scales"},
+        "liqsim.model": {"liqsim.grains.wall"},
+    }
+    assert _violations(fake) == [
+        "liqsim.grains.wall (grains) imports liqsim.config.schema (config)"
+    ]
 
 
 def test_grain_and_fluid_code_know_no_spec(graph):
@@ -183,7 +196,5 @@ def test_the_checker_sees_a_violation():
         "def f():\n    from liqsim.config.schema import RunSpec\n"
     )
     tree = ast.parse(source)
-    found = {
-        n.module for n in _runtime_nodes(tree) if isinstance(n, ast.ImportFrom) and n.module
-    }
+    found = {n.module for n in _runtime_nodes(tree) if isinstance(n, ast.ImportFrom) and n.module}
     assert found == {"typing", "liqsim.config.schema"}
