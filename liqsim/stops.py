@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 import numpy as np
 
 from liqsim.errors import InstabilityError
 
-if TYPE_CHECKING:
-    from liqsim.simulation import Simulation
+
+class SampledRun(Protocol):
+    """What a stop condition reads of the running simulation (`liqsim.simulation.Simulation`)."""
+
+    model: Any  # the Model: `t`, `finite()`, `instability_message()`
+    last: dict  # the latest sample
+    z: np.ndarray  # sub-layer centres (m)
+    attrs: dict  # result attributes (`u_terminal`)
+    layer_height: float
 
 
 class StopEvent(Exception):
@@ -47,7 +54,7 @@ class FrontStop:
         out.u_sz = [np.array(row) for row in d["u_sz"]]
         return out
 
-    def __call__(self, sim: Simulation) -> None:
+    def __call__(self, sim: SampledRun) -> None:
         from liqsim.analysis import front_height
 
         self.times.append(sim.model.t)
@@ -61,7 +68,7 @@ class FrontStop:
             raise StopEvent(f"front reached {h[-1]:.4g} m")
 
 
-def check_instability(sim: Simulation) -> None:
+def check_instability(sim: SampledRun) -> None:
     """Stop with a clear message when the grain state turned non-finite.
 
     Runaway overlaps are caught inside the kernel (`Model.advance`), step by step; this

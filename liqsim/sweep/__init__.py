@@ -1,12 +1,13 @@
 """Parameter sweeps: expand a sweep spec into cases, run them locally or on Dask, summarise.
 
-One module per job (docs/architecture.md): `spec` (sweep file -> cases), `case` (one case in
-a worker), `results` (reading cases' result files), `summary` (`summary.csv`), `backend`
-(the interface) with `local_backend` and `dask_backend`, `shared_packing`, and `run` (the
-dispatch loop, `run_sweep`).
+One module per job (docs/architecture.md): `spec` (sweep file -> cases), `case` (one case
+in a worker), `results` (reading cases' result files), `columns` and `summary`
+(`summary.csv`), `backend` (the interface) with `local_backend` and `dask_backend`,
+`shared_packing`, and `run` (the dispatch loop, `run_sweep`).
 """
 
 from liqsim.sweep.case import CaseJob, available_cores, limit_threads, run_case
+from liqsim.sweep.columns import ID_COLUMN, RUN_COLUMNS, SUMMARY_FIELDS, SUMMARY_NAME
 from liqsim.sweep.local_backend import plan_workers
 from liqsim.sweep.results import is_complete, result_state, stored_summary
 from liqsim.sweep.run import run_sweep
@@ -21,14 +22,7 @@ from liqsim.sweep.spec import (
     grid_names,
     load_sweep,
 )
-from liqsim.sweep.summary import (
-    ID_COLUMN,
-    RUN_COLUMNS,
-    SUMMARY_FIELDS,
-    SUMMARY_NAME,
-    SummaryWriter,
-    summary_row,
-)
+from liqsim.sweep.summary import SummaryWriter, summary_row
 
 __all__ = [
     "ID_COLUMN",

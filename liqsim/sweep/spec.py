@@ -21,7 +21,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from liqsim.config.loading import apply_override, build_spec, read_yaml, resolve_paths
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
-from liqsim.sweep.summary import ID_COLUMN, RUN_COLUMNS, SUMMARY_FIELDS, SUMMARY_NAME
+from liqsim.sweep.columns import ID_COLUMN, RUN_COLUMNS, SUMMARY_FIELDS, SUMMARY_NAME
 
 _ID_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 _ID_MAX = 120

@@ -8,42 +8,10 @@ import json
 import math
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-if TYPE_CHECKING:
-    from liqsim.sweep.spec import Case, Sweep
-
-SUMMARY_NAME = "summary.csv"
-# columns before the overrides and after them, then the analysis summary fields
-ID_COLUMN = "id"
-RUN_COLUMNS = ("status", "error", "result", "wall_seconds", "threads")
-# analysis summary keys copied into summary.csv: the docs/interfaces.md keys, then a few more
-SUMMARY_FIELDS = (
-    "liquefied",
-    "front_velocity",
-    "front_velocity_theory",
-    "t_i",
-    "t_f",
-    "t_e",
-    "phi0",
-    "phi_c",
-    "delta_phi",
-    "settlement",
-    "u_terminal",
-    "settling_velocity",
-    "max_pressure_ratio",
-    "deborah",
-    "energy_density",
-    "seismic_power",
-    "pgv",
-    "pga",
-    "classification",
-    "n_fronts",
-    "gamma",
-    "amplitude",
-    "frequency",
-)
-# case ids: file names that are safe on every common file system
+from liqsim.sweep.columns import ID_COLUMN, SUMMARY_FIELDS
+from liqsim.sweep.spec import Case, Sweep
 
 
 def _cell(value: Any) -> str:

@@ -1,8 +1,9 @@
 """The layer rule of docs/architecture.md, checked for every import in liqsim/ (no runs).
 
-Imports are read with `ast` (function-level imports count; `if TYPE_CHECKING:` blocks do
-not, they never run). Each module belongs to a layer; a layer may import only the layers
-listed for it, and the module graph has no cycle.
+Imports are read with `ast`; every one counts: function-level imports and those under
+`if TYPE_CHECKING:` too (a type-only import back up is still a circle for the reader).
+Each module belongs to a layer; a layer may import only the layers listed for it, and the
+module graph has no cycle.
 """
 
 from __future__ import annotations
@@ -56,8 +57,8 @@ ALLOWED = {
 }  # fmt: skip
 
 
-def _module_name(path: Path) -> tuple[str, bool]:
-    parts = list(path.relative_to(ROOT.parent).with_suffix("").parts)
+def _module_name(path: Path, top: Path = ROOT.parent) -> tuple[str, bool]:
+    parts = list(path.relative_to(top).with_suffix("").parts)
     is_pkg = parts[-1] == "__init__"
     if is_pkg:
         parts = parts[:-1]
@@ -68,24 +69,16 @@ def _modules() -> dict[str, Path]:
     return {_module_name(p)[0]: p for p in sorted(ROOT.rglob("*.py"))}
 
 
-def _runtime_nodes(tree: ast.AST):
-    """Every node except those under `if TYPE_CHECKING:`."""
-    stack = [tree]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            stack.extend(node.orelse)
-            continue
-        yield node
-        stack.extend(ast.iter_child_nodes(node))
-
-
 def _imports(path: Path, names: set[str]) -> set[str]:
-    """liqsim modules `path` imports at run time (a `from pkg import sub` counts as `sub`)."""
-    name, is_pkg = _module_name(path)
+    """liqsim modules `path` imports (a `from pkg import sub` counts as `sub`)."""
+    return _imports_of(path, ROOT.parent, names)
+
+
+def _imports_of(path: Path, top: Path, names: set[str]) -> set[str]:
+    name, is_pkg = _module_name(path, top)
     here = name.split(".") if is_pkg else name.split(".")[:-1]
     out: set[str] = set()
-    for node in _runtime_nodes(ast.parse(path.read_text())):
+    for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names if a.name.split(".")[0] == "liqsim"}
         elif isinstance(node, ast.ImportFrom):
@@ -160,15 +153,15 @@ def test_scales_import_nothing_of_liqsim(graph):
     assert graph["liqsim.scales"] == set()
 
 
-def test_no_import_cycle(graph):
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     state: dict[str, int] = {}  # 1 on the stack, 2 done
     cycles: list[list[str]] = []
 
     def visit(m: str, path: list[str]) -> None:
         state[m] = 1
-        for d in sorted(graph[m]):
+        for d in sorted(graph.get(m, ())):
             if state.get(d) == 1:
-                cycles.append([*path[path.index(d) :], d] if d in path else [m, d])
+                cycles.append([*path[path.index(d) :], d])
             elif d not in state:
                 visit(d, [*path, d])
         state[m] = 2
@@ -176,7 +169,16 @@ def test_no_import_cycle(graph):
     for m in sorted(graph):
         if m not in state:
             visit(m, [m])
-    assert cycles == []
+    return cycles
+
+
+def test_no_import_cycle(graph):
+    assert _cycles(graph) == []
+
+
+def test_the_cycle_check_finds_a_circle():
+    fake = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert _cycles(fake) == [["a", "b", "c", "a"]]
 
 
 def test_no_module_is_over_the_size_limit():
@@ -188,13 +190,14 @@ def test_no_module_is_over_the_size_limit():
     assert long == {}
 
 
-def test_the_checker_sees_a_violation():
-    """The import reader finds function-level imports and skips TYPE_CHECKING ones."""
+def test_the_reader_sees_function_level_and_type_only_imports(tmp_path):
     source = (
         "from typing import TYPE_CHECKING\n"
         "if TYPE_CHECKING:\n    from liqsim.cli import app\n"
-        "def f():\n    from liqsim.config.schema import RunSpec\n"
+        "def f():\n    from liqsim.config import schema\n"
     )
-    tree = ast.parse(source)
-    found = {n.module for n in _runtime_nodes(tree) if isinstance(n, ast.ImportFrom) and n.module}
-    assert found == {"typing", "liqsim.config.schema"}
+    names = {"liqsim.cli", "liqsim.config", "liqsim.config.schema", "liqsim.grains._made_up"}
+    fake = tmp_path / "liqsim" / "grains" / "_made_up.py"
+    fake.parent.mkdir(parents=True)
+    fake.write_text(source)
+    assert _imports_of(fake, tmp_path, names) == {"liqsim.cli", "liqsim.config.schema"}
