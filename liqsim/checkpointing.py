@@ -323,7 +323,7 @@ def record_digests(records: list) -> list[str | None]:
             out.append(None)
             continue
         h = hashlib.sha256()
-        for a in rec:
+        for a in (rec.t, rec.displacement):  # liqsim.records.GroundMotion
             h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
         out.append(h.hexdigest())
     return out

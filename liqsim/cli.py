@@ -96,8 +96,9 @@ def run(
     out = output or Path(spec.output.path)
     if not resume and not force:
         from liqsim.config.checks import check_resources
+        from liqsim.config.loading import record_motions
 
-        check_resources(spec, out)
+        check_resources(spec, out, record_motions(spec))
         ckpt = resumable_checkpoint(spec, out)
         if ckpt is not None:
             raise LiqsimError(
@@ -144,13 +145,38 @@ def validate(
     config: Annotated[Path, typer.Argument(help="Run spec (YAML).")],
     set_: SetOpt = None,
 ):
-    """Check a spec and print the numbers derived from it."""
+    """Check a spec and its input files and print the numbers derived from them."""
     from liqsim.config import derive, load_spec
     from liqsim.config.checks import warnings_for
+    from liqsim.config.loading import record_motions
+    from liqsim.records import STANDARD_GRAVITY
 
     spec = load_spec(config, set_)
-    d = derive(spec)
+    records = record_motions(spec)
+    d = derive(spec, records=records)
     typer.echo(f"spec {config}: ok ({spec.name}, model {spec.model}, mode {spec.fluid.mode})")
+    for k, rec in enumerate(records):
+        if rec is None:
+            continue
+        ev = spec.shaking[k]
+        cut = "" if ev.start is None and ev.end is None else f", window {ev.start}..{ev.end} s"
+        typer.echo(
+            f"  shaking.{k}: {rec.source} {rec.quantity} record {Path(ev.file).name}: "
+            f"{rec.n_samples} samples at {rec.sample_step:.6g} s{cut}, scale {rec.scale:.6g}"
+        )
+        used = rec.duration if ev.duration is None else min(ev.duration, rec.duration)
+        rows_k = [
+            ("duration", rec.duration, "s"),
+            ("duration used (capped by `duration`)", used, "s") if used != rec.duration else None,
+            ("PGA", rec.pga, f"m/s^2 ({rec.pga / STANDARD_GRAVITY:.4g} g)"),
+            ("PGV (wall)", rec.pgv, "m/s"),
+            ("PGD (wall)", rec.pgd, "m"),
+            ("Arias intensity", rec.arias, "m/s"),
+            ("baseline offset removed", rec.baseline_offset, "m/s^2"),
+        ]
+        for row in filter(None, rows_k):
+            label, value, unit = row
+            typer.echo(f"    {label:<34} {value:.6g} {unit}")
     rows = [
         ("t_col (smallest grain)", d.t_col, "s"),
         ("dt", d.dt, "s"),

@@ -31,10 +31,9 @@ from liqsim.checkpointing import (
     spec_differences,
 )
 from liqsim.config.derived import derive
-from liqsim.config.loading import spec_to_yaml
+from liqsim.config.loading import record_motions, spec_to_yaml
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
-from liqsim.grains.records import load_record
 from liqsim.grains.state import GrainState
 from liqsim.model import Model
 from liqsim.output.checkpoint import checkpoint_path
@@ -219,12 +218,7 @@ class Simulation(CheckpointMixin):
         """
         spec = self.spec
         # inputs are read before anything is written
-        records = [
-            load_record(ev.file, ev.scale, key=f"shaking.{k}.file")
-            if isinstance(ev, ShakeEvent) and ev.waveform == "record"
-            else None
-            for k, ev in enumerate(spec.shaking)
-        ]
+        records = record_motions(spec)
         self.record_digests = record_digests(records)
         ckpt = None
         threads_before = numba.get_num_threads()
@@ -326,7 +320,7 @@ class Simulation(CheckpointMixin):
             idx = self.event_index
             ev, rec, n_steps = spec.shaking[idx], records[idx], plan[idx]
             if not self.event_started:
-                model.set_event(ev, rec)
+                model.set_event(ev, None if rec is None else (rec.t, rec.displacement))
                 self.event_start[idx] = model.t
                 until = getattr(ev, "until", None)
                 if until is not None and until.front_height is not None:
@@ -367,7 +361,7 @@ def _event_steps(ev: ShakeEvent | RestEvent, dt: float, record=None) -> int:
     if isinstance(ev, RestEvent):
         return int(round(ev.rest / dt))
     if ev.waveform == "record":
-        length = float(record[0][-1])
+        length = float(record.t[-1])
         duration = min(ev.duration, length) if ev.duration is not None else length
     else:
         duration = ev.duration if ev.duration is not None else UNTIL_TIME_LIMIT
@@ -379,10 +373,7 @@ def shaking_measures(ev: ShakeEvent | RestEvent, density: float, record=None) ->
     if isinstance(ev, RestEvent):
         return {"pgv": 0.0, "pga": 0.0, "energy_density": 0.0, "seismic_power": 0.0}
     if ev.waveform == "record":
-        t, x = record
-        v = np.gradient(x, t)
-        pgv = float(np.abs(v).max())
-        pga = float(np.abs(np.gradient(v, t)).max())
+        pgv, pga = record.pgv, record.pga  # liqsim.records.GroundMotion
         return {"pgv": pgv, "pga": pga, "energy_density": density * pgv**2 / 4,
                 "seismic_power": math.nan}  # fmt: skip
     omega = 2 * math.pi * ev.frequency

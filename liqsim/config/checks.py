@@ -118,6 +118,7 @@ def resource_problems(
     out_path: str | Path | None = None,
     memory_bytes: int | None = None,
     disk_bytes: int | None = None,
+    records: list | None = None,
 ) -> list[str]:
     """Why this machine should not start `spec` (empty when it may).
 
@@ -134,7 +135,7 @@ def resource_problems(
     memory_bytes = machine_memory_bytes() if memory_bytes is None else memory_bytes
     disk_bytes = free_disk_bytes(out_path) if disk_bytes is None else disk_bytes
     try:
-        d = derive(spec)
+        d = derive(spec, records=records)
         n = float(d.n_grains)
         cost = float(d.grain_steps)
         wall = float(d.est_wall_seconds)
@@ -169,7 +170,9 @@ def resource_problems(
     return out
 
 
-def check_resources(spec: RunSpec, out_path: str | Path | None = None) -> None:
+def check_resources(
+    spec: RunSpec, out_path: str | Path | None = None, records: list | None = None
+) -> None:
     """Refuse (LiqsimError, with the estimates) a run this machine cannot carry.
 
     Raises
@@ -177,7 +180,7 @@ def check_resources(spec: RunSpec, out_path: str | Path | None = None) -> None:
     LiqsimError
         When `resource_problems` finds any; the message suggests ``--force``.
     """
-    problems = resource_problems(spec, out_path)
+    problems = resource_problems(spec, out_path, records=records)
     if problems:
         raise LiqsimError(
             " ".join(problems) + " Pass --force to run anyway (the estimates are rough)."

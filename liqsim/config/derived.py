@@ -136,12 +136,21 @@ def deborah(spec: RunSpec, kappa0: float, phi0: float, height: float) -> float |
     return deborah_number(height, w, fl.compressibility, fl.viscosity, phi0, f, kappa0)
 
 
-def schedule_duration(spec: RunSpec) -> float:
-    """Longest simulated time of the schedule (`until` events count their `duration` if any)."""
+def schedule_duration(spec: RunSpec, records: list | None = None) -> float:
+    """Longest simulated time of the schedule (`until` events count their `duration` if any).
+
+    `records` (`liqsim.config.loading.record_motions`) gives the length of `record` events,
+    capped by their `duration`; without it they count their `duration` or 0.
+    """
     total = 0.0
-    for ev in spec.shaking:
+    for k, ev in enumerate(spec.shaking):
         if isinstance(ev, ShakeEvent):
-            total += ev.duration or 0.0
+            rec = records[k] if records is not None else None
+            if rec is not None:
+                length = float(rec.t[-1])
+                total += min(ev.duration, length) if ev.duration is not None else length
+            else:
+                total += ev.duration or 0.0
         else:
             total += ev.rest
     return total
@@ -204,8 +213,12 @@ def derive(
     n_grains: int | None = None,
     kappa0: float | None = None,
     alpha: float | None = None,
+    records: list | None = None,
 ) -> Derived:
-    """All derived numbers of a spec; φ0, N, κ0 and α from the packing and grid when known."""
+    """All derived numbers of a spec; φ0, N, κ0 and α from the packing and grid when known.
+
+    `records` (the `record` events' motions) makes the schedule length count them.
+    """
     phi0 = NOMINAL_PHI0 if phi0 is None else phi0
     dmin, _ = diameter_range(grain_sizes(spec.grains.diameter))
     m_min = sphere_mass(dmin, spec.grains.density)
@@ -226,7 +239,7 @@ def derive(
     fl = spec.fluid
     diffusivity = pressure_diffusivity(kappa0, fl.compressibility, fl.viscosity, phi0)
     dx = fl.grid_spacing * spec.grains.diameter.mean
-    sim_time = schedule_duration(spec)
+    sim_time = schedule_duration(spec, records)
     steps = int(math.ceil(sim_time / dt))
     grain_steps = float(steps) * n
     return Derived(

@@ -9,7 +9,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from liqsim.config.schema import RunSpec
+from liqsim.config.schema import RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError, SpecError
 
 
@@ -23,7 +23,11 @@ def read_yaml(path: str | Path) -> dict[str, Any]:
     except yaml.YAMLError as exc:
         raise LiqsimError(f"Spec file `{path}` is not valid YAML: {exc}") from None
     if data is None:
-        data = {}
+        raise LiqsimError(
+            f"Spec file `{path}` is empty (or holds only comments). Write the sections to "
+            "change (name, seed, model, grains, layer, contact, fluid, shaking, time, output, "
+            "front); a run of all defaults needs at least one key, e.g. `name: my-run`."
+        )
     if not isinstance(data, dict):
         raise LiqsimError(
             f"Spec file `{path}` must hold a mapping of sections (name, seed, model, grains, "
@@ -99,54 +103,75 @@ def _defaults_dump() -> dict[str, Any]:
     return RunSpec().model_dump(mode="json")
 
 
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The pydantic models an annotation holds (through lists, unions, Annotated)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    out: list[type[BaseModel]] = []
+    for arg in getattr(annotation, "__args__", ()) or ():
+        out.extend(m for m in _models_in(arg) if m not in out)
+    origin = getattr(annotation, "__origin__", None)
+    if origin is not None and not getattr(annotation, "__args__", None):
+        out.extend(_models_in(origin))
+    return out
+
+
 def _allowed_keys(loc: tuple) -> list[str] | None:
     """Field names allowed at the parent location of an 'extra' error."""
-    model: Any = RunSpec
+    models: list[type[BaseModel]] = [RunSpec]
     for part in loc[:-1]:
         if isinstance(part, int):
             continue
-        field = model.model_fields.get(part) if isinstance(model, type) else None
-        if field is None:
+        fields = [m.model_fields[part] for m in models if part in m.model_fields]
+        if not fields:
             return None
-        ann = field.annotation
-        candidates = [a for a in getattr(ann, "__args__", (ann,)) if isinstance(a, type)]
-        sub = next((c for c in candidates if issubclass(c, BaseModel)), None)
-        if sub is None:
-            inner = [
-                a
-                for arg in getattr(ann, "__args__", ())
-                for a in getattr(arg, "__args__", (arg,))
-                if isinstance(a, type) and issubclass(a, BaseModel)
-            ]
-            if not inner:
-                return None
-            sub = inner[0]
-        model = sub
-    return list(model.model_fields)
+        models = [m for f in fields for m in _models_in(f.annotation)]
+        if not models:
+            return None
+    return list(dict.fromkeys(k for m in models for k in m.model_fields))
+
+
+def _is_tag(part: Any) -> bool:
+    """A location part pydantic adds for a union branch or validator, not a spec key."""
+    return isinstance(part, str) and (part[:1].isupper() or "[" in part or "-" in part)
 
 
 def format_validation_error(exc: ValidationError, data: dict[str, Any]) -> str:
-    """One paragraph per problem: the dotted key, the value given, what is allowed."""
-    lines = []
-    seen = set()
+    """One sentence per problem: the dotted key, the value given, what is allowed.
+
+    Errors of the branches of one union (``fluid.water_level``: `top` or a number) are
+    joined into one sentence.
+    """
+    problems: dict[str, list[str]] = {}
+    values: dict[str, Any] = {}
+    unknown: list[str] = []
     for err in exc.errors():
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p[:1].isupper()))
-        # drop pydantic's union-branch tags such as 'function-after[...]'
-        loc = tuple(p for p in loc if not (isinstance(p, str) and "[" in p))
+        loc = tuple(p for p in err["loc"] if not _is_tag(p))
         key = ".".join(str(p) for p in loc) or "(spec)"
-        if key in seen:
-            continue
-        seen.add(key)
         value = err.get("input")
         if err["type"] == "extra_forbidden":
             allowed = _allowed_keys(loc)
             hint = f" Allowed keys here: {', '.join(allowed)}." if allowed else ""
-            lines.append(f"Unknown key `{key}` (value {value!r}).{hint}")
+            unknown.append(f"Unknown key `{key}` (value {value!r}).{hint}")
+            continue
+        if err["type"] in ("model_type", "dict_type", "model_attributes_type"):
+            allowed = _allowed_keys((*loc, "_"))
+            keys = f" ({', '.join(allowed)})" if allowed else ""
+            msg = f"`{key}` is a section: a mapping of its keys{keys}"
+        elif err["type"] == "list_type":
+            msg = "Input should be a list"
+            if key == "shaking":
+                msg += " of events ({waveform: ..., ...} or {rest: seconds})"
         else:
             msg = err["msg"].removeprefix("Value error, ")
-            if isinstance(value, dict) and len(repr(value)) > 120:
-                value = "{...}"
-            lines.append(f"Invalid value for `{key}`: {value!r}. {msg}.")
+        if isinstance(value, dict) and len(repr(value)) > 120:
+            value = "{...}"
+        values.setdefault(key, value)
+        if msg not in problems.setdefault(key, []):
+            problems[key].append(msg)
+    lines = list(unknown)
+    for key, msgs in problems.items():
+        lines.append(f"Invalid value for `{key}`: {values[key]!r}. {'; or: '.join(msgs)}.")
     return " ".join(lines)
 
 
@@ -186,7 +211,65 @@ def load_spec(path: str | Path, overrides: list[str] | None = None) -> RunSpec:
     data = read_yaml(path)
     spec = build_spec(data, overrides)
     base = Path(path).resolve().parent
-    return resolve_paths(spec, base)
+    spec = resolve_paths(spec, base)
+    check_input_files(spec)
+    return spec
+
+
+def record_motions(spec: RunSpec) -> list:
+    """The wall motion (`liqsim.records.GroundMotion`) of each `record` event, else None.
+
+    Raises
+    ------
+    LiqsimError
+        A record file that is missing, unreadable or cannot be interpreted (the message
+        names ``shaking.<k>.file`` and what the reader accepts).
+    """
+    from liqsim.records import load_motion
+
+    return [
+        load_motion(
+            ev.file, ev.units, ev.start, ev.end, ev.scale, ev.scale_to_pga, key=f"shaking.{k}"
+        )
+        if isinstance(ev, ShakeEvent) and ev.waveform == "record"
+        else None
+        for k, ev in enumerate(spec.shaking)
+    ]
+
+
+def _readable(key: str, path: str, what: str) -> None:
+    p = Path(path)
+    if not p.is_file():
+        raise SpecError(key, path, f"No {what} there: the file does not exist or is not a file.")
+    try:
+        with p.open("rb") as f:
+            f.read(1)
+    except OSError as exc:
+        raise SpecError(key, path, f"The {what} cannot be read ({exc.strerror or exc}).") from None
+
+
+def check_input_files(spec: RunSpec) -> list:
+    """Check the files a (path-resolved) spec reads before anything runs; return the motions.
+
+    `layer.packing` (DEM) must be a liqsim packing of this width and grain density,
+    `front.calibration` (front model) a readable file, and every record file readable and
+    interpretable (`record_motions`).
+    """
+    if spec.model == "dem" and spec.layer.packing:
+        from liqsim.grains.packing import check_compatible
+        from liqsim.output.packing_io import read_packing
+
+        _readable("layer.packing", spec.layer.packing, "packing file")
+        try:
+            state, _ = read_packing(spec.layer.packing)
+        except LiqsimError as exc:
+            raise SpecError(
+                "layer.packing", spec.layer.packing, f"{exc} Write one with `liqsim prepare`."
+            ) from None
+        check_compatible(spec, state, Path(spec.layer.packing))
+    if spec.model == "front" and spec.front.calibration:
+        _readable("front.calibration", spec.front.calibration, "calibration file")
+    return record_motions(spec)
 
 
 def resolve_paths(spec: RunSpec, base: Path) -> RunSpec:

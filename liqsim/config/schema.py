@@ -1,19 +1,68 @@
 """Run-spec schema: one pydantic model per top-level section, defaults in SI units.
 
 Every key has a default except where marked required; unknown keys are rejected so that a
-typo (`contact.knn`) is an error, not a silently ignored setting. See docs/spec.md.
+typo (`contact.knn`) is an error, not a silently ignored setting. Numbers are finite;
+a boolean is never a number (YAML reads `yes`/`true` as one) and a count takes integral
+values only, while numeric strings such as "1e8" (how YAML 1.1 reads `1e8`) are numbers.
+See docs/spec.md ("Values").
 """
 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    field_validator,
+    model_validator,
+)
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+from liqsim.records import UNITS, normalize_unit
+
+
+def _real(value):
+    """A finite number: not a boolean (YAML's `true`, `yes`, `on` would pass as 1)."""
+    if isinstance(value, bool):
+        raise ValueError(f"A number is required, not the boolean {str(value).lower()}")
+    if isinstance(value, float | str):
+        try:
+            number = float(value)
+        except ValueError:
+            return value  # pydantic names what is wrong with the string
+        if not math.isfinite(number):
+            raise ValueError("A finite number is required")
+    return value
+
+
+def _count(value):
+    """A whole number: not a boolean; an integral float or numeric string ("1e3") is one."""
+    value = _real(value)
+    if isinstance(value, str):
+        try:
+            number = float(value)
+        except ValueError:
+            raise ValueError("A whole number is required") from None
+        if number.is_integer():
+            return int(number)
+    return value
+
+
+Real = BeforeValidator(_real)
+Count = BeforeValidator(_count)
+FiniteFloat = Annotated[float, Real, Field(allow_inf_nan=False)]
+PositiveFloat = Annotated[float, Real, Field(gt=0, allow_inf_nan=False)]
+NonNegFloat = Annotated[float, Real, Field(ge=0, allow_inf_nan=False)]
+
+
+def Fraction(**bounds) -> type:  # noqa: N802 - a type factory
+    """A finite float within `bounds` (pydantic's gt/ge/lt/le)."""
+    return Annotated[float, Real, Field(allow_inf_nan=False, **bounds)]
 
 
 class Section(BaseModel):
@@ -77,12 +126,12 @@ class Contact(Section):
     kt: NonNegFloat = 2.64e8
     damping: NonNegFloat | None = 2.16e5
     # the clamped linear law cannot rebound less than e^-2 = 0.135 (critical damping)
-    restitution: Annotated[float, Field(ge=0.14, le=1)] | None = None
+    restitution: Fraction(ge=0.14, le=1) | None = None
     friction: NonNegFloat = 0.5
     # fidelity knob: k_n and k_t are multiplied by `softening` and γ by sqrt(softening),
     # which keeps the restitution (a function of γ/sqrt(k_n/m_eff)) and allows a time step
     # 1/sqrt(softening) times larger; see docs/fidelity.md for what it costs in accuracy
-    softening: Annotated[float, Field(gt=0, le=1)] = 1.0
+    softening: Fraction(gt=0, le=1) = 1.0
 
     @model_validator(mode="before")
     @classmethod
@@ -113,7 +162,7 @@ class Fluid(Section):
         "backward_euler"
     )
     linear_solver: str = "cholesky_banded"
-    update_interval: Literal["auto"] | Annotated[int, Field(ge=1)] = "auto"
+    update_interval: Literal["auto"] | Annotated[int, Count, Field(ge=1)] = "auto"
     allow_unstable: bool = False
 
     @model_validator(mode="after")
@@ -124,25 +173,57 @@ class Fluid(Section):
 
 
 class Until(Section):
-    front_height: Annotated[float, Field(gt=0, le=1)] | None = None
+    front_height: Fraction(gt=0, le=1) | None = None
+
+
+# keys that only a `record` event reads
+RECORD_KEYS = ("file", "units", "start", "end", "scale_to_pga")
 
 
 class ShakeEvent(Section):
+    """One shaking event; `record` events read a ground-motion file (liqsim.records)."""
+
     waveform: Literal["sine", "one_minus_cos", "record"]
     amplitude: NonNegFloat = 0.0
     frequency: PositiveFloat = 1.0
     duration: PositiveFloat | None = None
     until: Until | None = None
     file: str | None = None
+    units: str | None = None
+    start: FiniteFloat | None = None
+    end: FiniteFloat | None = None
     scale: FiniteFloat = 1.0
+    scale_to_pga: PositiveFloat | None = None
+
+    @field_validator("units")
+    @classmethod
+    def _known_units(cls, v):
+        if v is not None and normalize_unit(v) not in UNITS:
+            raise ValueError(f"Allowed units: {', '.join(UNITS)}")
+        return v
 
     @model_validator(mode="after")
     def _ends(self) -> ShakeEvent:
         if self.waveform == "record":
-            if self.file is None:
-                raise ValueError("a `record` event needs `file` (CSV of time and motion)")
-        elif self.duration is None and self.until is None:
-            raise ValueError("a shaking event needs `duration` or `until`")
+            if not self.file:
+                raise ValueError(
+                    "A `record` event needs `file` (a PEER .AT2 file or a CSV with a header)"
+                )
+            if self.start is not None and self.end is not None and self.start >= self.end:
+                raise ValueError(f"`start` ({self.start}) must be before `end` ({self.end})")
+            if self.scale_to_pga is not None and self.scale != 1.0:
+                raise ValueError("Give either `scale` or `scale_to_pga`, not both")
+        else:
+            given = [k for k in RECORD_KEYS if getattr(self, k) is not None]
+            if self.scale != 1.0:
+                given.append("scale")
+            if given:
+                raise ValueError(
+                    f"`{given[0]}` applies to `waveform: record` events only, not to "
+                    f"`{self.waveform}`"
+                )
+            if self.duration is None and self.until is None:
+                raise ValueError("a shaking event needs `duration` or `until`")
         return self
 
 
@@ -150,8 +231,28 @@ class RestEvent(Section):
     rest: PositiveFloat
 
 
+def _event_kind(value) -> str | None:
+    """Which event a schedule entry is: a mapping with `rest` is a rest, else shaking."""
+    if isinstance(value, dict):
+        return "RestEvent" if "rest" in value else "ShakeEvent"
+    if isinstance(value, RestEvent | ShakeEvent):
+        return type(value).__name__
+    return None
+
+
+# a schedule entry; tags are class names so that error locations can drop them
+Event = Annotated[
+    Union[Annotated[ShakeEvent, Tag("ShakeEvent")], Annotated[RestEvent, Tag("RestEvent")]],  # noqa: UP007
+    Discriminator(
+        _event_kind,
+        custom_error_type="event_type",
+        custom_error_message="An event is a mapping: {waveform: ..., ...} or {rest: seconds}",
+    ),
+]
+
+
 class Time(Section):
-    dt_factor: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 0.1
+    dt_factor: PositiveFloat = 0.1
     dt: PositiveFloat | None = None
 
 
@@ -166,23 +267,23 @@ class Output(Section):
 class Front(Section):
     """The drained compaction-front theory (`model: front`)."""
 
-    phi0: Annotated[float, Field(gt=0, lt=1)] = 0.40
-    delta_phi: Annotated[float, Field(gt=0, lt=1)] | None = 0.004
+    phi0: Fraction(gt=0, lt=1) = 0.40
+    delta_phi: Fraction(gt=0, lt=1) | None = 0.004
     calibration: str | None = None
     z0: NonNegFloat = 0.0
     t_i: NonNegFloat = 0.0
-    grid_points: Annotated[int, Field(ge=2, le=100000)] = 200
+    grid_points: Annotated[int, Count, Field(ge=2, le=100000)] = 200
 
 
 class RunSpec(Section):
     name: str = "liqsim-run"
-    seed: Annotated[int, Field(ge=0)] = 1
+    seed: Annotated[int, Count, Field(ge=0)] = 1
     model: Literal["dem", "front"] = "dem"
     grains: Grains = Grains()
     layer: Layer = Layer()
     contact: Contact = Contact()
     fluid: Fluid = Fluid()
-    shaking: list[ShakeEvent | RestEvent] = Field(
+    shaking: list[Event] = Field(
         default_factory=lambda: [
             ShakeEvent(waveform="sine", amplitude=4.31e-4, frequency=12.04, duration=1.0)
         ]

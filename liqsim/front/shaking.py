@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from liqsim.config.schema import RestEvent, ShakeEvent
-from liqsim.errors import LiqsimError
+from liqsim.records import load_motion
 
 
 @dataclass(frozen=True)
@@ -51,36 +50,6 @@ class Motion:
         return np.full(s.shape, self.x_start), np.zeros(s.shape)
 
 
-def load_record(path: str, scale: float, where: str) -> tuple[np.ndarray, np.ndarray]:
-    """A `record` event's table: two CSV columns, time (s) and displacement (m).
-
-    A header line and `#` comments are allowed; times must increase strictly.
-
-    Returns
-    -------
-    t, x : ndarray
-        Times from the event start and scaled displacements.
-    """
-    p = Path(path)
-    if not p.is_file():
-        raise LiqsimError(f"`{where}.file`: `{path}` does not exist or is not a file.")
-    try:
-        data = np.genfromtxt(p, delimiter=",", comments="#", dtype=float)
-    except (OSError, ValueError) as exc:
-        raise LiqsimError(f"`{where}.file`: could not read `{path}`: {exc}.") from None
-    data = np.atleast_2d(data)
-    if data.shape[1] < 2:
-        raise LiqsimError(
-            f"`{where}.file`: `{path}` needs two columns (time in s, displacement in m)."
-        )
-    data = data[np.isfinite(data[:, :2]).all(axis=1), :2]
-    if data.shape[0] < 2 or not np.all(np.diff(data[:, 0]) > 0):
-        raise LiqsimError(
-            f"`{where}.file`: `{path}` needs at least two rows with strictly increasing times."
-        )
-    return data[:, 0], scale * data[:, 1]
-
-
 def motion_for(
     event: ShakeEvent | RestEvent, x_start: float, where: str
 ) -> tuple[Motion, float | None]:
@@ -88,7 +57,11 @@ def motion_for(
     if isinstance(event, RestEvent):
         return Motion("rest", x_start=x_start), event.rest
     if event.waveform == "record":
-        t, x = load_record(event.file, event.scale, where)
+        rec = load_motion(
+            event.file, event.units, event.start, event.end, event.scale, event.scale_to_pga,
+            key=where,
+        )  # fmt: skip
+        t, x = rec.t, rec.displacement
         length = event.duration if event.duration is not None else float(t[-1])
         return Motion("record", x_start=x_start, record_t=t, record_x=x), length
     motion = Motion(

@@ -18,7 +18,13 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from liqsim.config.loading import apply_override, build_spec, read_yaml, resolve_paths
+from liqsim.config.loading import (
+    apply_override,
+    build_spec,
+    check_input_files,
+    read_yaml,
+    resolve_paths,
+)
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
 from liqsim.sweep.columns import ID_COLUMN, RUN_COLUMNS, SUMMARY_FIELDS, SUMMARY_NAME
@@ -384,7 +390,8 @@ def case_spec(base_data: dict[str, Any], base_dir: Path, case: Case) -> RunSpec:
         data = apply_override(data, "output.path", str(case.result))
         if "name" not in case.overrides:
             data["name"] = f"{data.get('name', RunSpec().name)}-{case.id}"
-        spec = build_spec(data)
+        spec = resolve_paths(build_spec(data), base_dir)
+        check_input_files(spec)  # missing packing or record files fail the case up front
     except LiqsimError as exc:
         raise LiqsimError(f"case `{case.id}`: {exc}") from None
-    return resolve_paths(spec, base_dir)
+    return spec

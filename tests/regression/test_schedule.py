@@ -108,45 +108,55 @@ def test_until_front_height_stops_event(tmp_path, one_thread):
     assert not np.any(h[early] >= 0.5 * height)
 
 
-def _baseline_corrected_displacement(t, acc):
-    """Independent reference: integrate a(t) (trapezoid), remove the velocity's linear trend
-    (least squares), integrate again."""
-    h = t[1] - t[0]
-    v = np.concatenate(([0.0], np.cumsum(0.5 * h * (acc[1:] + acc[:-1]))))
-    design = np.vstack([np.ones_like(t), t - t[0]]).T
-    coef, *_ = np.linalg.lstsq(design, v, rcond=None)
-    v = v - design @ coef
-    return np.concatenate(([0.0], np.cumsum(0.5 * h * (v[1:] + v[:-1]))))
+def _write_at2(path, dt, acc_g):
+    """A PEER NGA record: four header lines, then five E-notation values a line (in g)."""
+    head = [
+        "PEER NGA STRONG MOTION DATABASE RECORD",
+        "Synthetic 10 Hz burst, 01/01/2000, test station, 000",
+        "ACCELERATION TIME SERIES IN UNITS OF G",
+        f"NPTS={acc_g.size:6d}, DT= {dt:.4f} SEC",
+    ]
+    vals = [f"{v:15.7E}" for v in acc_g]
+    rows = ["".join(vals[i : i + 5]) for i in range(0, len(vals), 5)]
+    path.write_text("\n".join(head + rows) + "\n")
 
 
-def test_record_event_follows_baseline_corrected_integral(tmp_path, one_thread):
-    h = 5e-4
+def test_record_event_follows_the_closed_form_of_an_at2_record(tmp_path, one_thread):
+    """a(t) = A ω² cos ωt + c over two whole cycles, from an AT2 file in g.
+
+    From rest, the trapezoidal velocity is Aω sin ωt + c t; its end value cT is the drift
+    the baseline removes (c), leaving X = A (1 − cos ωt) exactly but for the trapezoid's
+    relative error (ωh)²/12 = 8e-5 and the wall's linear interpolation between table
+    nodes, h² A ω²/8 = 2.5e-7 m: within 1e-6 m (0.05 % of A).
+    """
+    from liqsim.records import STANDARD_GRAVITY
+
+    h, amp, omega, offset = 5e-4, 2e-3, 2 * math.pi * 10.0, 0.05
     t = np.arange(0.0, 0.2 + 0.5 * h, h)
-    omega = 2 * math.pi * 10.0
-    # a 10 Hz sine burst with a constant accelerometer offset (the baseline error)
-    acc = -2e-3 * omega**2 * np.sin(omega * t) + 0.05
-    csv = tmp_path / "motion.csv"
-    rows = "\n".join(f"{a:.17g},{b:.17g}" for a, b in zip(t, acc, strict=True))
-    csv.write_text("time,acceleration\n" + rows + "\n")
-    ds = _run(tmp_path, "record", shaking=[{"waveform": "record", "file": str(csv)}])
+    acc = amp * omega**2 * np.cos(omega * t) + offset
+    _write_at2(tmp_path / "burst.AT2", h, acc / STANDARD_GRAVITY)
+    ds = _run(
+        tmp_path, "record", shaking=[{"waveform": "record", "file": str(tmp_path / "burst.AT2")}]
+    )
     assert ds.attrs["completed"] == 1
     dt = ds.attrs["dt"]
     time = ds.time.values
     assert time[-1] == pytest.approx(t[-1], abs=2 * dt)
-    expected = np.interp(time, t, _baseline_corrected_displacement(t, acc))
-    assert np.abs(expected).max() > 1e-3  # the motion is not trivially small
-    np.testing.assert_allclose(ds.wall_x.values, expected, atol=1e-9)
-    # without the correction the offset would drift the wall by 0.5 * 0.05 * 0.2² = 1 mm
-    raw_v = np.concatenate(([0.0], np.cumsum(0.5 * h * (acc[1:] + acc[:-1]))))
-    raw_x = np.concatenate(([0.0], np.cumsum(0.5 * h * (raw_v[1:] + raw_v[:-1]))))
-    assert abs(raw_x[-1] - ds.wall_x.values[-1]) > 5e-4
-    assert np.atleast_1d(ds.attrs["event_pgv"])[0] > 0
+    expected = amp * (1.0 - np.cos(omega * time))
+    np.testing.assert_allclose(ds.wall_x.values, expected, rtol=0, atol=1e-6)
+    # without the baseline the offset would drift the wall by c T²/2 = 1 mm by the end
+    assert abs(ds.wall_x.values[-1]) < 1e-6 and 0.5 * offset * t[-1] ** 2 > 9e-4
+    # the result's event measures are the record's: PGA = Aω² + c, PGV = Aω
+    assert np.atleast_1d(ds.attrs["event_pga"])[0] == pytest.approx(
+        amp * omega**2 + offset, rel=1e-6
+    )
+    assert np.atleast_1d(ds.attrs["event_pgv"])[0] == pytest.approx(amp * omega, rel=1e-3)
 
 
 def test_record_file_may_start_with_a_comment(tmp_path):
-    from liqsim.grains.records import load_record
+    from liqsim.records import load_motion
 
     csv = tmp_path / "motion.csv"
     csv.write_text("# a comment\ntime,displacement\n0.0,0.0\n0.001,1e-6\n0.002,2e-6\n")
-    t, x = load_record(csv)
-    np.testing.assert_allclose(x, [0.0, 1e-6, 2e-6])
+    rec = load_motion(csv)
+    np.testing.assert_allclose(rec.displacement, [0.0, 1e-6, 2e-6])

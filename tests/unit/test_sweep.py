@@ -73,10 +73,20 @@ def test_out_dir_defaults_beside_the_sweep_file(tmp_path):
 
 def test_record_files_resolve_against_the_base_spec(tmp_path):
     path = _sweep(
-        tmp_path, {"cases": {"r": {"shaking.0": {"waveform": "record", "file": "m.csv"}}}}
+        tmp_path,
+        {
+            "cases": {
+                "r": {"shaking.0": {"waveform": "record", "file": "m.csv"}},
+                "missing": {"shaking.0": {"waveform": "record", "file": "nope.csv"}},
+            }
+        },
     )
-    case = load_sweep(path).cases[0]
+    (tmp_path / "specs" / "m.csv").write_text("time_s,disp_m\n0,0\n0.01,1e-4\n")
+    case, missing = load_sweep(path).cases
     assert case.spec.shaking[0].file == str((tmp_path / "specs" / "m.csv").resolve())
+    # a record file that is not there fails its case when the sweep is read, not mid-sweep
+    assert missing.spec is None
+    assert "shaking.0.file" in missing.error and "nope.csv" in missing.error
 
 
 def test_grid_is_the_cartesian_product_with_value_ids(tmp_path):

@@ -333,7 +333,9 @@ def test_small_layer_uses_dem_bins(tmp_path):
 def test_record_waveform(tmp_path):
     t = np.linspace(0.0, 10.0, 1001)
     x = 2e-3 * np.sin(2 * np.pi * 2.0 * t)
-    np.savetxt(tmp_path / "motion.csv", np.c_[t, x], delimiter=",", header="time,x")
+    np.savetxt(
+        tmp_path / "motion.csv", np.c_[t, x], delimiter=",", header="time_s,disp_m", comments=""
+    )
     spec = field_spec([{"waveform": "record", "file": str(tmp_path / "motion.csv")}])
     ds, _, path = run(spec, tmp_path)
     assert float(ds.time[-1]) == pytest.approx(10.0)
