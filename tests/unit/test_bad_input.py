@@ -323,3 +323,173 @@ def test_bad_sweep_specs_exit_2_naming_the_key(tmp_path, sweep, needle):
     res = runner.invoke(app, ["sweep", str(_sweep_files(tmp_path, sweep))])
     _assert_clean(res, repr(sweep))
     assert res.exit_code == 2 and needle in res.output, res.output
+
+
+# --- input that used to pass `validate` (issue 14): the rule in docs/spec.md "Values" ------
+def _assert_refused(res, *needles: str) -> None:
+    """Exit 2, one `error:` paragraph naming each needle (key, value), no traceback."""
+    _assert_clean(res, repr(needles))
+    assert res.exit_code == 2, res.output
+    for needle in needles:
+        assert needle in res.output, (needle, res.output)
+
+
+@pytest.mark.parametrize(
+    "section, key, value, needles",
+    [
+        # a YAML boolean is not a number (`true`, `yes`, `on` read as booleans)
+        ("layer", "width", True, ["`layer.width`", "True", "not the boolean true"]),
+        ("contact", "kn", False, ["`contact.kn`", "False", "boolean false"]),
+        ("fluid", "water_level", True, ["`fluid.water_level`", "True", "'top'", "boolean"]),
+        ("fluid", "update_interval", True, ["`fluid.update_interval`", "True", "'auto'"]),
+        ("front", "grid_points", True, ["`front.grid_points`", "True", "boolean"]),
+        # a float or a word where a count belongs
+        ("front", "grid_points", 2.5, ["`front.grid_points`", "2.5", "fractional part"]),
+        ("fluid", "update_interval", 2.5, ["`fluid.update_interval`", "2.5", "integer"]),
+        ("front", "grid_points", "many", ["`front.grid_points`", "'many'", "whole number"]),
+        # a quoted word, null, NaN or infinity where a number belongs
+        ("layer", "width", "wide", ["`layer.width`", "'wide'", "valid number"]),
+        ("contact", "kn", "1e8x", ["`contact.kn`", "'1e8x'", "valid number"]),
+        ("layer", "height", None, ["`layer.height`", "None", "valid number"]),
+        ("contact", "kn", "nan", ["`contact.kn`", "'nan'", "finite number"]),
+        ("contact", "restitution", "inf", ["`contact.restitution`", "'inf'", "finite number"]),
+        ("contact", "softening", "-Infinity", ["`contact.softening`", "'-Infinity'", "finite"]),
+        ("grains", "density", math.inf, ["`grains.density`", "inf", "finite number"]),
+        # negative or zero physical quantities
+        ("layer", "width", -0.1, ["`layer.width`", "-0.1", "greater than 0"]),
+        ("grains", "density", 0, ["`grains.density`", "0", "greater than 0"]),
+        ("fluid", "viscosity", -1e-3, ["`fluid.viscosity`", "-0.001", "greater than 0"]),
+        ("contact", "friction", -0.5, ["`contact.friction`", "-0.5", "greater than or equal"]),
+        # a list or a number where a section (mapping) belongs
+        ("layer", "preparation", [1, 2], ["`layer.preparation`", "[1, 2]", "a section",
+                                          "shake_time"]),
+        ("grains", "diameter", 0.01, ["`grains.diameter`", "0.01", "mapping", "mean"]),
+    ],
+)  # fmt: skip
+def test_wrong_kinds_of_values_are_refused(tmp_path, section, key, value, needles):
+    data = tiny_spec_dict()
+    data[section] = {**data.get(section, {}), key: value}
+    _assert_refused(_validate(tmp_path, data), *needles)
+    # the same value through `--set` (parsed as YAML) gets the same answer
+    if not isinstance(value, list):
+        raw = yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
+        res = _validate(tmp_path, tiny_spec_dict(), "--set", f"{section}.{key}={raw}")
+        _assert_refused(res, needles[0])
+
+
+@pytest.mark.parametrize(
+    "top, needles",
+    [
+        ({"seed": 1.5}, ["`seed`", "1.5", "fractional part"]),
+        ({"seed": True}, ["`seed`", "True", "boolean"]),
+        ({"seed": -1}, ["`seed`", "-1", "greater than or equal to 0"]),
+        ({"layer": [0.1, 0.06]}, ["`layer`", "[0.1, 0.06]", "a section", "width, height"]),
+        ({"shaking": [[1, 2]]}, ["`shaking.0`", "[1, 2]", "{rest: seconds}"]),
+        ({"shaking": [{"rest": True}]}, ["`shaking.0.rest`", "True", "boolean"]),
+        ({"shaking": [{"rest": None}]}, ["`shaking.0.rest`", "None"]),
+        ({"shaking": [{"waveform": "sine", "amplitude": 1e-3, "frequency": 5,
+                       "duration": "yes"}]}, ["`shaking.0.duration`", "'yes'"]),
+        ({"shaking": [{"waveform": "sine", "amplitude": 1e-3, "frequency": 5,
+                       "duration": True}]}, ["`shaking.0.duration`", "True", "boolean"]),
+        ({"grains": None}, ["`grains`", "None", "a section"]),
+        ({"name": 7}, ["`name`", "7", "valid string"]),
+    ],
+)  # fmt: skip
+def test_wrong_kinds_at_the_top_and_in_the_schedule(tmp_path, top, needles):
+    _assert_refused(_validate(tmp_path, {**tiny_spec_dict(), **top}), *needles)
+
+
+@pytest.mark.parametrize("text", ["", "\n\n", "# just a comment\n# and another\n", "---\n"])
+def test_an_empty_spec_file_is_refused(tmp_path, text):
+    cfg = tmp_path / "empty.yaml"
+    cfg.write_text(text)
+    res = runner.invoke(app, ["validate", str(cfg)])
+    _assert_refused(res, "empty.yaml", "is empty (or holds only comments)")
+    # an explicit empty mapping is a choice: the default scene
+    cfg.write_text("{}\n")
+    assert runner.invoke(app, ["validate", str(cfg)]).exit_code == 0
+
+
+def test_yaml_1_1_exponents_without_a_dot_stay_numbers(tmp_path):
+    """PyYAML reads `1e8` (no dot) as the string '1e8'; it must keep meaning 10^8."""
+    from liqsim.config import load_spec
+
+    assert yaml.safe_load("kn: 1e8")["kn"] == "1e8"  # the quirk itself
+    cfg = tmp_path / "spec.yaml"
+    cfg.write_text(
+        "layer: {width: 0.1, height: 0.06}\n"
+        "contact: {kn: 1e5, kt: 2.64e5, restitution: 0.5}\n"
+        "fluid: {permeability: 6.1e-11, compressibility: 4.5E-10}\n"
+        "front: {grid_points: 1e3}\n"
+        "seed: '7'\n"
+        "shaking: [{waveform: sine, amplitude: 4.31e-3, frequency: 3.8, duration: 5e-1}]\n"
+    )
+    spec = load_spec(cfg)
+    assert spec.contact.kn == 1e5 and isinstance(spec.contact.kn, float)
+    assert spec.contact.kt == 2.64e5 and spec.fluid.permeability == 6.1e-11
+    assert spec.fluid.compressibility == 4.5e-10 and spec.shaking[0].duration == 0.5
+    assert spec.front.grid_points == 1000 and isinstance(spec.front.grid_points, int)
+    assert spec.seed == 7
+    over = load_spec(cfg, ["contact.kn=2e5", "time.dt=1e-6"])
+    assert over.contact.kn == 2e5 and over.time.dt == 1e-6
+    res = runner.invoke(app, ["validate", str(cfg), "--set", "contact.kn=1e8"])
+    ref = runner.invoke(app, ["validate", str(cfg), "--set", "contact.kn=100000000.0"])
+    assert res.exit_code == 0 and res.output == ref.output
+
+
+def test_missing_or_unreadable_packing_is_refused_by_validate(tmp_path):
+    data = tiny_spec_dict(layer={"width": 0.1, "height": 0.06, "packing": "missing.h5"})
+    _assert_refused(_validate(tmp_path, data), "`layer.packing`", "missing.h5", "does not exist")
+    (tmp_path / "junk.h5").write_text("not HDF5")
+    data["layer"]["packing"] = "junk.h5"
+    _assert_refused(_validate(tmp_path, data), "`layer.packing`", "junk.h5", "not a liqsim packing")
+    (tmp_path / "folder.h5").mkdir()
+    data["layer"]["packing"] = "folder.h5"
+    _assert_refused(_validate(tmp_path, data), "`layer.packing`", "folder.h5", "not a file")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their mode")
+def test_unreadable_record_is_refused_by_validate(tmp_path):
+    rec = tmp_path / "locked.csv"
+    rec.write_text("time_s,acc_g\n0,0\n1,0.1\n")
+    rec.chmod(0)
+    data = tiny_spec_dict(shaking=[{"waveform": "record", "file": "locked.csv"}])
+    _assert_refused(_validate(tmp_path, data), "`shaking.0.file`", "locked.csv", "cannot be read")
+
+
+def test_missing_record_is_refused_by_validate(tmp_path):
+    data = tiny_spec_dict(shaking=[{"rest": 0.1}, {"waveform": "record", "file": "gone.AT2"}])
+    _assert_refused(_validate(tmp_path, data), "`shaking.1.file`", "gone.AT2", "does not exist")
+    (tmp_path / "folder.AT2").mkdir()
+    data["shaking"][1]["file"] = "folder.AT2"
+    _assert_refused(_validate(tmp_path, data), "`shaking.1.file`", "folder.AT2", "not a file")
+    # and through `--set` on a spec that had none
+    res = _validate(
+        tmp_path, tiny_spec_dict(), "--set", "shaking.0={waveform: record, file: gone.csv}"
+    )
+    _assert_refused(res, "`shaking.0.file`", "gone.csv")
+
+
+def test_sweep_cases_go_through_the_same_rules(tmp_path):
+    from liqsim.sweep import load_sweep
+
+    sweep = {
+        "base": "base.yaml",
+        "cases": {
+            "flag": {"layer.width": True},
+            "count": {"seed": 2.5},
+            "word": {"contact.kn": "stiff"},
+            "exp": {"contact.kn": "2e5"},  # YAML 1.1: a string, still a number
+            "rec": {"shaking.0": {"waveform": "record", "file": "gone.csv"}},
+        },
+    }
+    cases = {c.id: c for c in load_sweep(_sweep_files(tmp_path, sweep)).cases}
+    assert "`layer.width`" in cases["flag"].error and "True" in cases["flag"].error
+    assert "`seed`" in cases["count"].error and "2.5" in cases["count"].error
+    assert "`contact.kn`" in cases["word"].error and "'stiff'" in cases["word"].error
+    assert cases["exp"].error is None and cases["exp"].spec.contact.kn == 2e5
+    assert "`shaking.0.file`" in cases["rec"].error and "gone.csv" in cases["rec"].error
+    # an empty base spec stops the sweep
+    (tmp_path / "base.yaml").write_text("# nothing yet\n")
+    res = runner.invoke(app, ["sweep", str(tmp_path / "sweep.yaml")])
+    _assert_refused(res, "base.yaml", "is empty")
