@@ -393,6 +393,8 @@ def test_wrong_kinds_of_values_are_refused(tmp_path, section, key, value, needle
                        "duration": True}]}, ["`shaking.0.duration`", "True", "boolean"]),
         ({"grains": None}, ["`grains`", "None", "a section"]),
         ({"name": 7}, ["`name`", "7", "valid string"]),
+        ({"output": {"path": ""}}, ["`output.path`", "''", "at least 1 character"]),
+        ({"fluid": {"linear_solver": "lu"}}, ["`fluid.linear_solver`", "'lu'", "cholesky_banded"]),
     ],
 )  # fmt: skip
 def test_wrong_kinds_at_the_top_and_in_the_schedule(tmp_path, top, needles):
