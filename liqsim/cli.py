@@ -159,7 +159,12 @@ def validate(
         if rec is None:
             continue
         ev = spec.shaking[k]
-        cut = "" if ev.start is None and ev.end is None else f", window {ev.start}..{ev.end} s"
+        cut = (
+            ""
+            if ev.start is None and ev.end is None
+            else f", window {'first sample' if ev.start is None else f'{ev.start} s'} to "
+            f"{'last sample' if ev.end is None else f'{ev.end} s'}"
+        )
         typer.echo(
             f"  shaking.{k}: {rec.source} {rec.quantity} record {Path(ev.file).name}: "
             f"{rec.n_samples} samples at {rec.sample_step:.6g} s{cut}, scale {rec.scale:.6g}"

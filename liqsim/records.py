@@ -147,7 +147,8 @@ def _read_text(path: str | Path, key: str) -> str:
     if not p.is_file():
         raise _fail(key, path, "The file does not exist or is not a file.")
     try:
-        return p.read_text(encoding="utf-8", errors="replace")
+        # utf-8-sig: spreadsheet exports start with a byte-order mark
+        return p.read_text(encoding="utf-8-sig", errors="replace")
     except OSError as exc:
         raise _fail(key, path, f"The file cannot be read ({exc.strerror or exc}).") from None
 

@@ -159,10 +159,14 @@ def test_acceleration_units_convert_to_si(tmp_path, header, factor, units):
     assert m.pga == pytest.approx(2.0, rel=1e-12)
 
 
-def test_time_in_milliseconds_and_semicolons(tmp_path):
+def test_time_in_milliseconds_semicolons_quotes_and_a_byte_order_mark(tmp_path):
     t, acc = _pulse_motion()
     ref = load_motion(write_csv(tmp_path / "ref.csv", "time_s,acceleration_m_s2", t, acc))
     m = load_motion(write_csv(tmp_path / "ms.csv", "time (ms);acc (m/s2)", t * 1e3, acc, ";"))
+    np.testing.assert_allclose(m.displacement, ref.displacement, rtol=1e-9, atol=1e-15)
+    path = write_csv(tmp_path / "x.csv", '"Time (s)","Accel (g)",station', t, acc / G)
+    path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())  # a spreadsheet's export
+    m = load_motion(path)
     np.testing.assert_allclose(m.displacement, ref.displacement, rtol=1e-9, atol=1e-15)
 
 
@@ -342,7 +346,10 @@ def test_validate_prints_the_record_and_counts_its_steps(tmp_path):
     res = runner.invoke(app, ["validate", str(cfg)])
     assert res.exit_code == 0, res.output
     out = res.output
-    assert "shaking.0: AT2 acceleration record rec.AT2: 501 samples at 0.005 s" in out
+    assert (
+        "shaking.0: AT2 acceleration record rec.AT2: 501 samples at 0.005 s, window 5.0 s to 7.5 s"
+        in out
+    )
     lines = {ln.strip().split("  ")[0]: ln for ln in out.splitlines()}
     assert lines["duration"].split()[1] == "2.5"
     pga = float(lines["PGA"].split()[1])
