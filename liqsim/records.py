@@ -76,7 +76,7 @@ _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?")
 def normalize_unit(text: str) -> str:
     """Canonical spelling of a unit (``m/s^2``, ``m_s2``, ``M/S/S``, ``m s-2`` -> ``m/s2``)."""
     u = text.strip().lower().replace("²", "2").replace("^", "").replace("**", "")
-    u = u.replace("sec", "s").replace(" per ", "/").replace("_per_", "/")
+    u = re.sub(r"(?<![a-z])sec(?![a-z])", "s", u).replace(" per ", "/").replace("_per_", "/")
     u = re.sub(r"[\s_]+", "/", u)
     u = u.replace("/s/s", "/s2")
     u = re.sub(r"^(c?m|mm)/?s-2$", r"\1/s2", u)

@@ -13,13 +13,39 @@ from liqsim.config.schema import RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError, SpecError
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, but a key given twice in one mapping is an error (PyYAML
+    would keep the last one silently)."""
+
+
+def _unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            line = seen.get(key)
+        except TypeError:  # an unhashable key: PyYAML's own error follows
+            continue
+        if line is not None:
+            again = key_node.start_mark.line
+            where = f"line {line + 1}" if again == line else f"lines {line + 1} and {again + 1}"
+            raise yaml.constructor.ConstructorError(
+                None, None, f"the key `{key}` is given twice in one mapping ({where})"
+            )
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
 def read_yaml(path: str | Path) -> dict[str, Any]:
     """Read a YAML mapping from `path`, raising a user error for missing or malformed files."""
     p = Path(path)
     if not p.is_file():
         raise LiqsimError(f"Spec file `{path}` does not exist or is not a file.")
     try:
-        data = yaml.safe_load(p.read_text())
+        data = yaml.load(p.read_text(), Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader
     except yaml.YAMLError as exc:
         raise LiqsimError(f"Spec file `{path}` is not valid YAML: {exc}") from None
     if data is None:

@@ -10,6 +10,7 @@ See docs/spec.md ("Values").
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Literal, Union
 
 from pydantic import (
@@ -25,6 +26,9 @@ from pydantic import (
 
 from liqsim.records import UNITS, normalize_unit
 
+# a number followed by a unit: "10 cm", "5Hz", "1e8 N/m"
+_WITH_UNIT = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[a-zA-Z%/°µ]")
+
 
 def _real(value):
     """A finite number: not a boolean (YAML's `true`, `yes`, `on` would pass as 1)."""
@@ -34,6 +38,11 @@ def _real(value):
         try:
             number = float(value)
         except ValueError:
+            if isinstance(value, str) and _WITH_UNIT.match(value):
+                raise ValueError(
+                    "A number is required, without a unit: values are in SI units (m, s, "
+                    "kg, Pa; frequencies in Hz), e.g. 0.1 for 10 cm"
+                ) from None
             return value  # pydantic names what is wrong with the string
         if not math.isfinite(number):
             raise ValueError("A finite number is required")

@@ -349,7 +349,8 @@ def _assert_refused(res, *needles: str) -> None:
         ("front", "grid_points", "many", ["`front.grid_points`", "'many'", "whole number"]),
         # a quoted word, null, NaN or infinity where a number belongs
         ("layer", "width", "wide", ["`layer.width`", "'wide'", "valid number"]),
-        ("contact", "kn", "1e8x", ["`contact.kn`", "'1e8x'", "valid number"]),
+        ("contact", "kn", "1e8x", ["`contact.kn`", "'1e8x'", "without a unit"]),
+        ("layer", "width", "10 cm", ["`layer.width`", "'10 cm'", "SI units", "0.1 for 10 cm"]),
         ("layer", "height", None, ["`layer.height`", "None", "valid number"]),
         ("contact", "kn", "nan", ["`contact.kn`", "'nan'", "finite number"]),
         ("contact", "restitution", "inf", ["`contact.restitution`", "'inf'", "finite number"]),
@@ -410,6 +411,21 @@ def test_an_empty_spec_file_is_refused(tmp_path, text):
     # an explicit empty mapping is a choice: the default scene
     cfg.write_text("{}\n")
     assert runner.invoke(app, ["validate", str(cfg)]).exit_code == 0
+
+
+@pytest.mark.parametrize(
+    "text, needles",
+    [
+        ("layer: {width: 0.1, width: 0.2}\n", ["`width` is given twice", "(line 1)"]),
+        ("name: a\nseed: 2\nname: b\n", ["`name` is given twice", "(lines 1 and 3)"]),
+        ("shaking:\n  - {rest: 1, rest: 2}\n", ["`rest` is given twice"]),
+    ],
+)
+def test_a_key_given_twice_is_refused(tmp_path, text, needles):
+    """PyYAML keeps the last of two equal keys silently; a spec must say a value once."""
+    cfg = tmp_path / "twice.yaml"
+    cfg.write_text(text)
+    _assert_refused(runner.invoke(app, ["validate", str(cfg)]), "twice.yaml", *needles)
 
 
 def test_yaml_1_1_exponents_without_a_dot_stay_numbers(tmp_path):

@@ -229,7 +229,8 @@ def test_at2_velocity_units_from_line_3(tmp_path):
 @pytest.mark.parametrize(
     "text, expected",
     [("m/s^2", "m/s2"), ("M/S/S", "m/s2"), ("m s-2", "m/s2"), ("m_s2", "m/s2"),
-     ("cm/sec/sec", "cm/s2"), ("m/s²", "m/s2"), ("cm_s", "cm/s"), ("G", "g")],
+     ("cm/sec/sec", "cm/s2"), ("m/s²", "m/s2"), ("cm_s", "cm/s"), ("G", "g"),
+     ("m/sec2", "m/s2"), ("seconds", "seconds"), ("sec", "s")],
 )  # fmt: skip
 def test_unit_spellings(text, expected):
     assert normalize_unit(text) == expected
@@ -241,6 +242,7 @@ def test_column_names():
     assert parse_column("velocity (cm/s)") == ("velocity", "cm/s")
     assert parse_column("disp_m") == ("displacement", "m")
     assert parse_column("station") == (None, None)
+    assert parse_column("Time (seconds)") == ("time", "seconds")
 
 
 # --- window and scaling -----------------------------------------------------------------
