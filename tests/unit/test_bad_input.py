@@ -475,6 +475,33 @@ def test_unreadable_record_is_refused_by_validate(tmp_path):
     _assert_refused(_validate(tmp_path, data), "`shaking.0.file`", "locked.csv", "cannot be read")
 
 
+def test_read_errors_are_refused_with_the_reason(tmp_path, monkeypatch):
+    """An I/O error on reading (as for a file without read permission) names key and file."""
+    rec = tmp_path / "quake.csv"
+    rec.write_text("time_s,acc_g\n0,0\n1,0.1\n")
+    (tmp_path / "pack.h5").write_text("x")
+    real_read, real_open = Path.read_text, Path.open
+
+    def read_text(self, *args, **kwargs):
+        if self.name == "quake.csv":
+            raise PermissionError(13, "Permission denied")
+        return real_read(self, *args, **kwargs)
+
+    def open_(self, *args, **kwargs):
+        if self.name == "pack.h5":
+            raise PermissionError(13, "Permission denied")
+        return real_open(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "read_text", read_text)
+    monkeypatch.setattr(Path, "open", open_)
+    data = tiny_spec_dict(shaking=[{"waveform": "record", "file": "quake.csv"}])
+    _assert_refused(_validate(tmp_path, data), "`shaking.0.file`", "quake.csv",
+                    "cannot be read (Permission denied)")  # fmt: skip
+    data = tiny_spec_dict(layer={"width": 0.1, "height": 0.06, "packing": "pack.h5"})
+    _assert_refused(_validate(tmp_path, data), "`layer.packing`", "pack.h5",
+                    "cannot be read (Permission denied)")  # fmt: skip
+
+
 def test_missing_record_is_refused_by_validate(tmp_path):
     data = tiny_spec_dict(shaking=[{"rest": 0.1}, {"waveform": "record", "file": "gone.AT2"}])
     _assert_refused(_validate(tmp_path, data), "`shaking.1.file`", "gone.AT2", "does not exist")
