@@ -139,6 +139,31 @@ def prepare(
     )
 
 
+def _check_run_inputs(spec) -> None:
+    """What a run would refuse at its start: an unknown linear solver, a packing of another
+    layer (`load_spec` has checked that the files exist and can be read)."""
+    from liqsim.errors import SpecError
+    from liqsim.fluid.solvers import solver_names
+
+    if spec.fluid.linear_solver not in solver_names():
+        raise SpecError(
+            "fluid.linear_solver",
+            spec.fluid.linear_solver,
+            f"Allowed: {', '.join(solver_names())}.",
+        )
+    if spec.model == "dem" and spec.layer.packing:
+        from liqsim.grains.packing import check_compatible
+        from liqsim.output.packing_io import read_packing
+
+        try:
+            state, _ = read_packing(spec.layer.packing)
+        except LiqsimError as exc:
+            raise SpecError(
+                "layer.packing", spec.layer.packing, f"{exc} Write one with `liqsim prepare`."
+            ) from None
+        check_compatible(spec, state, Path(spec.layer.packing))
+
+
 @app.command()
 @user_errors
 def validate(
@@ -152,6 +177,7 @@ def validate(
     from liqsim.records import STANDARD_GRAVITY
 
     spec = load_spec(config, set_)
+    _check_run_inputs(spec)
     records = record_motions(spec)
     d = derive(spec, records=records)
     typer.echo(f"spec {config}: ok ({spec.name}, model {spec.model}, mode {spec.fluid.mode})")

@@ -263,13 +263,18 @@ def record_motions(spec: RunSpec) -> list:
     ]
 
 
-def _readable(key: str, path: str, what: str) -> None:
+# the signature that opens an HDF5 file (a packing from `liqsim prepare`)
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def _readable(key: str, path: str, what: str) -> bytes:
+    """The first bytes of `path`; a user error naming `key` when it cannot be read."""
     p = Path(path)
     if not p.is_file():
         raise SpecError(key, path, f"No {what} there: the file does not exist or is not a file.")
     try:
         with p.open("rb") as f:
-            f.read(1)
+            return f.read(len(HDF5_SIGNATURE))
     except OSError as exc:
         raise SpecError(key, path, f"The {what} cannot be read ({exc.strerror or exc}).") from None
 
@@ -277,22 +282,20 @@ def _readable(key: str, path: str, what: str) -> None:
 def check_input_files(spec: RunSpec) -> list:
     """Check the files a (path-resolved) spec reads before anything runs; return the motions.
 
-    `layer.packing` (DEM) must be a liqsim packing of this width and grain density,
-    `front.calibration` (front model) a readable file, and every record file readable and
-    interpretable (`record_motions`).
+    `layer.packing` (DEM) must be a readable HDF5 file (that it is a packing of this width
+    and grain density is checked where packings are read), `front.calibration` (front
+    model) a readable file, and every record file readable and interpretable
+    (`record_motions`).
     """
     if spec.model == "dem" and spec.layer.packing:
-        from liqsim.grains.packing import check_compatible
-        from liqsim.output.packing_io import read_packing
-
-        _readable("layer.packing", spec.layer.packing, "packing file")
-        try:
-            state, _ = read_packing(spec.layer.packing)
-        except LiqsimError as exc:
+        head = _readable("layer.packing", spec.layer.packing, "packing file")
+        if head != HDF5_SIGNATURE:
             raise SpecError(
-                "layer.packing", spec.layer.packing, f"{exc} Write one with `liqsim prepare`."
-            ) from None
-        check_compatible(spec, state, Path(spec.layer.packing))
+                "layer.packing",
+                spec.layer.packing,
+                "It is not an HDF5 file; a packing is written by `liqsim prepare SPEC -o "
+                "PACKING.h5`.",
+            )
     if spec.model == "front" and spec.front.calibration:
         _readable("front.calibration", spec.front.calibration, "calibration file")
     return record_motions(spec)

@@ -174,15 +174,6 @@ class Fluid(Section):
     update_interval: Literal["auto"] | Annotated[int, Count, Field(ge=1)] = "auto"
     allow_unstable: bool = False
 
-    @field_validator("linear_solver")
-    @classmethod
-    def _known_solver(cls, v: str) -> str:
-        from liqsim.fluid.solvers import solver_names  # numba/scipy: only when given
-
-        if v not in solver_names():
-            raise ValueError(f"Allowed: {', '.join(solver_names())}")
-        return v
-
     @model_validator(mode="after")
     def _one_permeability(self) -> Fluid:
         if self.permeability is not None and self.alpha is not None:

@@ -460,7 +460,15 @@ def test_missing_or_unreadable_packing_is_refused_by_validate(tmp_path):
     _assert_refused(_validate(tmp_path, data), "`layer.packing`", "missing.h5", "does not exist")
     (tmp_path / "junk.h5").write_text("not HDF5")
     data["layer"]["packing"] = "junk.h5"
-    _assert_refused(_validate(tmp_path, data), "`layer.packing`", "junk.h5", "not a liqsim packing")
+    _assert_refused(_validate(tmp_path, data), "`layer.packing`", "junk.h5", "not an HDF5 file")
+    import h5py
+
+    with h5py.File(tmp_path / "other.h5", "w") as f:
+        f["x"] = [1.0]
+    data["layer"]["packing"] = "other.h5"
+    _assert_refused(
+        _validate(tmp_path, data), "`layer.packing`", "other.h5", "not a liqsim packing"
+    )
     (tmp_path / "folder.h5").mkdir()
     data["layer"]["packing"] = "folder.h5"
     _assert_refused(_validate(tmp_path, data), "`layer.packing`", "folder.h5", "not a file")
@@ -479,7 +487,7 @@ def test_read_errors_are_refused_with_the_reason(tmp_path, monkeypatch):
     """An I/O error on reading (as for a file without read permission) names key and file."""
     rec = tmp_path / "quake.csv"
     rec.write_text("time_s,acc_g\n0,0\n1,0.1\n")
-    (tmp_path / "pack.h5").write_text("x")
+    (tmp_path / "pack.h5").write_bytes(b"\x89HDF\r\n\x1a\n")
     real_read, real_open = Path.read_text, Path.open
 
     def read_text(self, *args, **kwargs):
