@@ -189,12 +189,12 @@ def parse_column(name: str) -> tuple[str | None, str | None]:
     text = name.strip().lower()
     m = re.match(r"^(.*?)\s*[\(\[]\s*(.*?)\s*[\)\]]\s*$", text)
     if m:
-        words = re.split(r"[\s_]+", m.group(1).strip())
-        quantity = NAMES.get(words[-1]) if words and words[-1] else None
+        words = [w for w in re.split(r"[^a-z0-9]+", m.group(1)) if w]
+        quantity = NAMES.get(words[-1]) if words else None
         return quantity, m.group(2)
     words = re.split(r"[\s_]+", text)
     for i in range(1, len(words) + 1):
-        quantity = NAMES.get(words[i - 1])
+        quantity = NAMES.get(words[i - 1].strip(".:"))
         if quantity is None:
             continue
         rest = "_".join(words[i:])

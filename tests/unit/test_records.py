@@ -243,6 +243,9 @@ def test_column_names():
     assert parse_column("disp_m") == ("displacement", "m")
     assert parse_column("station") == (None, None)
     assert parse_column("Time (seconds)") == ("time", "seconds")
+    assert parse_column("Acc. (g)") == ("acceleration", "g")
+    assert parse_column("Time(s)") == ("time", "s")
+    assert parse_column("acc._g") == ("acceleration", "g")
 
 
 # --- window and scaling -----------------------------------------------------------------
