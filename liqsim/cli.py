@@ -152,8 +152,8 @@ def _check_run_inputs(spec) -> None:
             f"Allowed: {', '.join(solver_names())}.",
         )
     if spec.model == "dem" and spec.layer.packing:
-        from liqsim.grains.packing import check_compatible
         from liqsim.output.packing_io import read_packing
+        from liqsim.preparation import check_compatible
 
         try:
             state, _ = read_packing(spec.layer.packing)
