@@ -95,7 +95,8 @@ def test_constant_acceleration_pulse_and_its_drift(tmp_path):
     """a = a0 up to T1 (then 0 one sample later) on a 1 ms CSV: piecewise linear, so the
     trapezoidal velocity is exact: a0 t, then a0 T1e with T1e = T1 + h/2. The drift (the
     wall would keep moving at a0 T1e) is removed as the constant a0 T1e / T, leaving
-    X = X_raw − a0 T1e t²/(2T), within a0 h²/8 (the ramp sample)."""
+    X = X_raw − a0 T1e t²/(2T). The trapezoid over the ramp sample (a quadratic velocity)
+    shifts X by a0 h²/8 after it; the tolerance is twice that."""
     a0, t1, total, h = 1.5, 0.2, 0.5, 1e-3
     t = np.round(np.arange(0, total + 0.5 * h, h), 12)
     acc = np.where(t <= t1 + 1e-12, a0, 0.0)
@@ -105,13 +106,13 @@ def test_constant_acceleration_pulse_and_its_drift(tmp_path):
     assert m.residual_velocity == pytest.approx(a0 * t1e, rel=1e-12)
     assert m.baseline_offset == pytest.approx(a0 * t1e / total, rel=1e-9)
     expected = raw - 0.5 * m.baseline_offset * m.t**2
-    np.testing.assert_allclose(m.displacement, expected, rtol=0, atol=a0 * h**2 / 8)
+    np.testing.assert_allclose(m.displacement, expected, rtol=0, atol=a0 * h**2 / 4)
     # the wall starts and ends at rest
     assert m.velocity[0] == 0.0 and abs(m.velocity[-1]) < 1e-12
     assert m.displacement[0] == 0.0
     # and keeps its permanent offset X(T) = a0 T1e (T − T1e) − a0 T1e² / 2 − a0 T1e T / 2
     x_end = a0 * t1e * total - 0.5 * a0 * t1e**2 - 0.5 * a0 * t1e * total
-    assert m.displacement[-1] == pytest.approx(x_end, abs=a0 * h**2 / 8)
+    assert m.displacement[-1] == pytest.approx(x_end, abs=a0 * h**2 / 4)
     assert m.pga == pytest.approx(a0)
 
 
