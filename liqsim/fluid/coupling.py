@@ -59,7 +59,15 @@ class FluidCoupling:
     timings : dict
         Accumulated wall seconds per phase (``transfer``, ``coefficients``, ``solve``,
         ``gradient``, ``seepage``) and ``n_updates``, ``n_seepage``.
+    wall_velocity_in_average : bool
+        Class attribute, False. True restores the transfer before the wall-row fix: the
+        wall half-grains averaged into u_s with each node's own wall share (and empty nodes
+        at rest), which turns a slip between wall and grains into a compaction source in
+        the bottom rows. Kept only so that scripts/wall_row_source.py can measure what the
+        fix changed; see `liqsim.fluid.transfer` and docs/coupling.md.
     """
+
+    wall_velocity_in_average = False
 
     def __init__(
         self,
@@ -96,7 +104,7 @@ class FluidCoupling:
         shape = grid.shape
         n_nodes = grid.nz_nodes * grid.nx
         self._cv = grid.control_volume.ravel().copy()
-        self._sums = np.zeros((4, n_nodes))
+        self._sums = np.zeros((5, n_nodes))  # solid, mom_x, mom_z, r2, mobile solid
         self._nodal = np.zeros((4, n_nodes))  # porosity, ux, uz, r2
         self.pressure = np.zeros(shape)
         self.porosity = np.full(shape, self.porosity_max)
@@ -144,7 +152,8 @@ class FluidCoupling:
             Each grain's periodic-unwrapped displacement since the previous update (m); the
             solid velocity is ``disp / interval``, the mean over the interval, so the
             compaction source follows the grain motion over the coupling interval rather
-            than the instantaneous vibration. Wall grains: the wall's displacement, 0.
+            than the instantaneous vibration. Wall grains: the wall's displacement, 0
+            (the same for every wall grain; the first wall grain's is taken as the wall's).
         vx, vz : numpy.ndarray or None
             Instantaneous grain velocities (m/s); used only where ``disp_x``/``disp_z`` is
             None (e.g. the very first update).
@@ -155,6 +164,8 @@ class FluidCoupling:
         t0 = time.perf_counter()
         ux = _velocity(disp_x, vx, interval, "x")
         uz = _velocity(disp_z, vz, interval, "z")
+        n_mobile = int(n_mobile)
+        wall_ux = float(ux[n_mobile]) if ux.shape[0] > n_mobile else 0.0
         sums = self._sums
         transfer.grains_to_grid(
             np.ascontiguousarray(x, dtype=np.float64),
@@ -162,7 +173,7 @@ class FluidCoupling:
             np.ascontiguousarray(r, dtype=np.float64),
             ux,
             uz,
-            int(n_mobile),
+            n_mobile,
             g.water_level,
             g.dx,
             g.dz,
@@ -172,6 +183,7 @@ class FluidCoupling:
             sums[1],
             sums[2],
             sums[3],
+            sums[4],
         )
         if self.r2_default is not None:
             r2_fallback = self.r2_default
@@ -186,8 +198,11 @@ class FluidCoupling:
             sums[1],
             sums[2],
             sums[3],
+            sums[4],
             self._cv,
             r2_fallback,
+            wall_ux,
+            g.nx,
             self.porosity_min,
             self.porosity_max,
             transfer.EMPTY_SOLID_FRACTION,
@@ -196,6 +211,8 @@ class FluidCoupling:
             nodal[2],
             nodal[3],
         )
+        if self.wall_velocity_in_average:
+            nodal[1], nodal[2] = _wall_in_average(sums, wall_ux, self._cv)
         shape = g.shape
         self.porosity = nodal[0].reshape(shape).copy()
         self.solid_velocity_x = nodal[1].reshape(shape).copy()
@@ -328,6 +345,20 @@ class FluidCoupling:
         if np.all(self.permeability > 0):
             self.solver.set_coefficients(self.porosity, self.permeability)
         self.grad_x, self.grad_z = pressure_gradient(self.grid, self.pressure)
+
+
+def _wall_in_average(
+    sums: np.ndarray, wall_ux: float, cv: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Nodal (u_sx, u_sz) as before the wall-row fix: every grain in one volume-weighted mean
+    with the node's own wall share, empty nodes at rest."""
+    solid, mom_x, mom_z, solid_mobile = sums[0], sums[1], sums[2], sums[4]
+    has = solid > transfer.EMPTY_SOLID_FRACTION * cv
+    ux = np.zeros_like(solid)
+    uz = np.zeros_like(solid)
+    ux[has] = (mom_x[has] + wall_ux * (solid[has] - solid_mobile[has])) / solid[has]
+    uz[has] = mom_z[has] / solid[has]
+    return ux, uz
 
 
 def _velocity(

@@ -8,6 +8,35 @@ lays them out.
 
 The same bilinear weight ``w_i(node) = (1 − |x_i − x_node|/dx)(1 − |z_i − z_node|/dz)``
 (x periodic) is used grain → grid and grid → grain, so the momentum exchange is consistent.
+
+How the wall's half-grains enter the lowest grid row (docs/physics.md §1):
+
+- **Porosity.** A half-grain's centre lies on the wall line, so its bilinear weight puts it
+  entirely in row 0 (split between the two nearest nodes in x). It counts the volume of
+  its upper half-sphere, 2/3 π R³, the part inside the fluid domain, and row 0's control
+  volume is the half-cell [0, dz/2] (`FluidGrid.control_volume`). A lattice whose wall row
+  is a row of half-grains thus has the same porosity in row 0 as in the interior
+  (tests/unit/test_fluid_transfer.py). Mobile grains with centres in [0, dz] also count in
+  row 0, with weight 1 − z/dz. Porosity uses each node's own solid volume.
+- **Solid velocity.** The half-grains are part of the solid in row 0 and move rigidly with
+  the wall, (u_wall, 0). A node of row 0 takes the velocity
+  ``u_s,n = f̄ (u_wall, 0) + (1 − f̄) ū_mobile,n``: ū_mobile,n the volume-weighted mean of
+  the mobile grains at the node (the wall's velocity where it holds none), f̄ the wall's
+  share of the solid, averaged along row 0. With the node's own share f_n in place of f̄
+  (the plain volume-weighted mean over all grains, used before), a slip u_wall − ū_mobile
+  between the wall and the grains above became ∂u_sx/∂x = (u_wall − ū_mobile) ∂f_n/∂x, a
+  compaction source of alternating sign in rows 0–1 set by where the discrete half-grains
+  happen to sit relative to the nodes: it grows with the slip, i.e. with the shaking
+  velocity, not with compaction, although a rigid wall under a layer translating
+  uniformly moves no fluid. With f̄ the wall's velocity field is uniform along the row
+  (rigid: divergence free) and a uniformly translating layer gives no source whatever the
+  wall does. The same f̄ weights both components: the wall's zero vertical velocity keeps
+  the no-penetration weighting in u_sz, and the horizontal and vertical parts of the
+  mobile grains' motion, which cancel to about a third of each in the divergence, keep
+  cancelling as in the interior. (Leaving the wall out of u_sx alone breaks that and
+  doubles the noise of the bottom-row source; docs/coupling.md has the measurement,
+  scripts/wall_row_source.py.) Nodes holding no solid take (u_wall, 0), so adding one
+  horizontal velocity to every grain and the wall leaves the compaction source unchanged.
 """
 
 from __future__ import annotations
@@ -62,17 +91,21 @@ def grains_to_grid(
     mom_x: np.ndarray,
     mom_z: np.ndarray,
     r2_sum: np.ndarray,
+    solid_mobile: np.ndarray,
 ) -> None:
     """Scatter grain volume, volume × velocity and volume × R² to the nodes (docs/physics.md §3).
 
     Accumulates, for every node n (flat arrays of length ``(nz_cells + 1) * nx``, zeroed here):
-    ``solid[n] = Σ w V``, ``mom_x[n] = Σ w V u_x``, ``mom_z[n] = Σ w V u_z`` and
-    ``r2_sum[n] = Σ w V R²``. Mobile grains count their sphere volume ``V = 4/3 π R³``.
-    A wall half-grain (index ≥ n_mobile) counts only the upper half of its sphere,
-    ``V = 2/3 π R³``: the lower half lies below the wall line, outside the fluid domain.
-    Its centre is on z = 0, so all of that half-volume goes to the bottom row, whose control
-    volume is correspondingly the half-cell [0, dz/2] (see `FluidGrid.control_volume`).
-    Grains whose centre is above the water level are outside the fluid and are skipped.
+    ``solid[n] = Σ w V``, ``mom_x[n] = Σ_mobile w V u_x``, ``mom_z[n] = Σ w V u_z``,
+    ``r2_sum[n] = Σ w V R²`` and ``solid_mobile[n] = Σ_mobile w V``. Mobile grains count
+    their sphere volume ``V = 4/3 π R³``. A wall half-grain (index ≥ n_mobile) counts only
+    the upper half of its sphere, ``V = 2/3 π R³``: the lower half lies below the wall line,
+    outside the fluid domain. Its centre is on z = 0, so all of that half-volume goes to the
+    bottom row, whose control volume is correspondingly the half-cell [0, dz/2] (see
+    `FluidGrid.control_volume`). Wall grains enter ``solid``, ``mom_z`` and ``r2_sum`` but
+    not ``mom_x`` and ``solid_mobile``: `nodal_fields` adds the wall's rigid motion with
+    the row-mean wall share (module docstring). Grains whose centre is above the water
+    level are outside the fluid and are skipped.
 
     Parameters
     ----------
@@ -84,13 +117,14 @@ def grains_to_grid(
         Grid geometry (m), as in `FluidGrid`.
     nx, nz_cells : int
         Grid size, as in `FluidGrid`.
-    solid, mom_x, mom_z, r2_sum : numpy.ndarray
-        Outputs, flat nodal arrays (m³, m⁴ s⁻¹, m⁴ s⁻¹, m⁵).
+    solid, mom_x, mom_z, r2_sum, solid_mobile : numpy.ndarray
+        Outputs, flat nodal arrays (m³, m⁴ s⁻¹, m⁴ s⁻¹, m⁵, m³).
     """
     solid[:] = 0.0
     mom_x[:] = 0.0
     mom_z[:] = 0.0
     r2_sum[:] = 0.0
+    solid_mobile[:] = 0.0
     inv_dx = 1.0 / dx
     inv_dz = 1.0 / dz
     n_total = x.shape[0]
@@ -115,10 +149,15 @@ def grains_to_grid(
         solid[n01] += w01
         solid[n10] += w10
         solid[n11] += w11
-        mom_x[n00] += w00 * ux[k]
-        mom_x[n01] += w01 * ux[k]
-        mom_x[n10] += w10 * ux[k]
-        mom_x[n11] += w11 * ux[k]
+        if k < n_mobile:  # the wall's rigid motion is added in nodal_fields
+            mom_x[n00] += w00 * ux[k]
+            mom_x[n01] += w01 * ux[k]
+            mom_x[n10] += w10 * ux[k]
+            mom_x[n11] += w11 * ux[k]
+            solid_mobile[n00] += w00
+            solid_mobile[n01] += w01
+            solid_mobile[n10] += w10
+            solid_mobile[n11] += w11
         mom_z[n00] += w00 * uz[k]
         mom_z[n01] += w01 * uz[k]
         mom_z[n10] += w10 * uz[k]
@@ -136,8 +175,11 @@ def nodal_fields(
     mom_x: np.ndarray,
     mom_z: np.ndarray,
     r2_sum: np.ndarray,
+    solid_mobile: np.ndarray,
     control_volume: np.ndarray,
     r2_default: float,
+    wall_ux: float,
+    nx: int,
     phi_min: float,
     phi_max: float,
     empty_fraction: float,
@@ -148,26 +190,44 @@ def nodal_fields(
 ) -> None:
     """Nodal porosity, solid velocity and r̄² from the scattered sums (docs/physics.md §3).
 
-    ``φ = 1 − Σ w V / V_cv`` clamped to ``[phi_min, phi_max]``;
-    ``u_s = Σ w V u / Σ w V`` and ``r̄² = Σ w V R² / Σ w V`` where the node holds solid,
-    else ``u_s = 0`` (an empty node's velocity does not matter: its clamped porosity gives it
-    a permeability ~10⁴ times that of the packing) and ``r̄² = r2_default``.
+    ``φ = 1 − Σ w V / V_cv`` clamped to ``[phi_min, phi_max]``; ``r̄² = Σ w V R² / Σ w V``
+    where the node holds solid, else ``r2_default``. Solid velocity: above row 0 (no wall
+    grains) ``u_s = Σ w V u / Σ w V``; in row 0 (the first ``nx`` nodes)
+    ``u_s = f̄ (wall_ux, 0) + (1 − f̄) ū_mobile`` with ``ū_mobile = Σ_mobile w V u /
+    Σ_mobile w V`` and f̄ the mean over the row's nodes holding solid of the wall share
+    ``(solid − solid_mobile)/solid`` (module docstring). Where a node holds no mobile solid
+    ū_mobile is the wall's velocity (wall_ux, 0); an empty node gets (wall_ux, 0) (its
+    velocity barely matters: its clamped porosity gives it a permeability ~10⁴ times that
+    of the packing; taking the wall's keeps the source invariant under a uniform
+    horizontal velocity).
 
     Parameters
     ----------
-    solid, mom_x, mom_z, r2_sum : numpy.ndarray
+    solid, mom_x, mom_z, r2_sum, solid_mobile : numpy.ndarray
         Flat nodal sums from `grains_to_grid`.
     control_volume : numpy.ndarray
         Flat nodal control volumes (m³), `FluidGrid.control_volume`.
     r2_default : float
         r̄² (m²) for nodes without solid.
+    wall_ux : float
+        Horizontal velocity of the wall (m/s).
+    nx : int
+        Nodes per row; nodes ``[0, nx)`` are row 0, the only row holding wall grains.
     phi_min, phi_max : float
         Porosity clamps.
     empty_fraction : float
-        A node with ``solid ≤ empty_fraction × control_volume`` counts as empty.
+        A node with ``solid ≤ empty_fraction × control_volume`` counts as empty, and one
+        with ``solid_mobile`` below that as holding no mobile solid.
     porosity, ux, uz, r2 : numpy.ndarray
         Outputs, flat nodal arrays.
     """
+    share_sum = 0.0
+    share_count = 0
+    for n in range(nx):
+        if solid[n] > empty_fraction * control_volume[n]:
+            share_sum += (solid[n] - solid_mobile[n]) / solid[n]
+            share_count += 1
+    wall_share = share_sum / share_count if share_count > 0 else 0.0
     for n in range(solid.shape[0]):
         phi = 1.0 - solid[n] / control_volume[n]
         if phi > phi_max:
@@ -175,14 +235,26 @@ def nodal_fields(
         elif phi < phi_min:
             phi = phi_min
         porosity[n] = phi
-        if solid[n] > empty_fraction * control_volume[n]:
-            ux[n] = mom_x[n] / solid[n]
-            uz[n] = mom_z[n] / solid[n]
+        floor = empty_fraction * control_volume[n]
+        if solid[n] > floor:
             r2[n] = r2_sum[n] / solid[n]
         else:
-            ux[n] = 0.0
-            uz[n] = 0.0
             r2[n] = r2_default
+        if n < nx:  # row 0: the wall with the row-mean share, the mobile grains with the rest
+            if solid_mobile[n] > floor:
+                mx = mom_x[n] / solid_mobile[n]
+                mz = mom_z[n] / solid_mobile[n]
+            else:
+                mx = wall_ux
+                mz = 0.0
+            ux[n] = wall_share * wall_ux + (1.0 - wall_share) * mx
+            uz[n] = (1.0 - wall_share) * mz
+        elif solid[n] > floor:
+            ux[n] = mom_x[n] / solid[n]
+            uz[n] = mom_z[n] / solid[n]
+        else:
+            ux[n] = wall_ux
+            uz[n] = 0.0
 
 
 @njit(cache=True)

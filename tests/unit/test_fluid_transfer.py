@@ -13,20 +13,23 @@ D_GRAIN = 0.01  # grain diameter = lattice spacing = monolayer thickness (m)
 
 def scatter(grid, x, z, r, ux, uz, n_mobile):
     n = grid.nz_nodes * grid.nx
-    sums = np.zeros((4, n))
+    sums = np.zeros((5, n))
     tr.grains_to_grid(
         x, z, r, ux, uz, n_mobile, grid.water_level, grid.dx, grid.dz,
-        grid.nx, grid.nz_cells, sums[0], sums[1], sums[2], sums[3],
+        grid.nx, grid.nz_cells, sums[0], sums[1], sums[2], sums[3], sums[4],
     )  # fmt: skip
     return sums
 
 
-def nodal(grid, sums, r2_default=1.0, phi_min=tr.POROSITY_MIN, phi_max=tr.POROSITY_MAX):
+def nodal(
+    grid, sums, r2_default=1.0, phi_min=tr.POROSITY_MIN, phi_max=tr.POROSITY_MAX, wall_ux=0.0
+):
     n = sums.shape[1]
     out = np.zeros((4, n))
     tr.nodal_fields(
-        sums[0], sums[1], sums[2], sums[3], grid.control_volume.ravel(), r2_default,
-        phi_min, phi_max, tr.EMPTY_SOLID_FRACTION, out[0], out[1], out[2], out[3],
+        sums[0], sums[1], sums[2], sums[3], sums[4], grid.control_volume.ravel(), r2_default,
+        wall_ux, grid.nx, phi_min, phi_max, tr.EMPTY_SOLID_FRACTION,
+        out[0], out[1], out[2], out[3],
     )  # fmt: skip
     return [a.reshape(grid.shape) for a in out]
 
