@@ -32,9 +32,9 @@ How the wall's half-grains enter the lowest grid row (docs/physics.md §1):
   (rigid: divergence free) and a uniformly translating layer gives no source whatever the
   wall does. The same f̄ weights both components: the wall's zero vertical velocity keeps
   the no-penetration weighting in u_sz, and the horizontal and vertical parts of the
-  mobile grains' motion, which cancel to about a third of each in the divergence, keep
+  mobile grains' motion, each about twice their sum in the divergence, keep
   cancelling as in the interior. (Leaving the wall out of u_sx alone breaks that and
-  doubles the noise of the bottom-row source; docs/coupling.md has the measurement,
+  raises the bottom-row pressure noise by 20–45%; docs/coupling.md has the measurement,
   scripts/wall_row_source.py.) Nodes holding no solid take (u_wall, 0), so adding one
   horizontal velocity to every grain and the wall leaves the compaction source unchanged.
 """
