@@ -2,7 +2,7 @@
 # liquefying under drained conditions: dpp, Γ = 0.25 (A = 0.431 mm, 12 Hz), κ0 = 6.1e-11.
 # Reproduces, qualitatively, docs/physics.md §5 A in dpp: P' reaches σ0, grains above the front
 # settle at u_terminal, and a compaction front rises from the base (`liqsim analyze` finds
-# t_i ≈ 1.7 s, t_f ≈ 3.9 s, front velocity ≈ 0.037 m/s; settling 1.00 u_terminal).
+# t_i ≈ 1.7 s, t_f ≈ 3.5 s, front velocity ≈ 0.047 m/s; settling 1.02 u_terminal).
 # Cost on the 2-core machine: about 1 minute (packing preparation included once).
 name: front-demo-dpp
 seed: 1
