@@ -91,7 +91,7 @@ def run(
         if resume:
             typer.echo("note: front runs have no checkpoints; running from the start", err=True)
         path = run_front(spec, output)
-        typer.echo(str(path))
+        _say_finished(path, quiet)
         return
     out = output or Path(spec.output.path)
     if not resume and not force:
@@ -115,7 +115,22 @@ def run(
             again += ["--set", item]
         typer.echo(f"interrupted: {exc.summary} Resume with: {shlex.join(again)}", err=True)
         raise typer.Exit(128 + exc.signum) from None
+    _say_finished(path, quiet)
+
+
+def _say_finished(path: Path, quiet: bool) -> None:
+    """The result path, then (unless quiet) what the run did (liqsim.analysis.report)."""
     typer.echo(str(path))
+    if quiet:
+        return
+    from liqsim.analysis.report import run_report
+
+    try:
+        lines = run_report(path)
+    except Exception as exc:  # the run succeeded; a failed summary must not fail it
+        lines = [f"no summary ({exc}); try `liqsim analyze {path}`"]
+    for line in lines:
+        typer.echo(f"  {line}")
 
 
 @app.command()
@@ -324,6 +339,25 @@ def sweep(
     if result.failed:
         typer.echo(f"failed: {', '.join(result.failed)} (errors in summary.csv)", err=True)
         raise typer.Exit(1)
+
+
+@app.command()
+@user_errors
+def check(
+    result: Annotated[Path, typer.Argument(help="Result file (NetCDF).")],
+    partial: Annotated[
+        bool, typer.Option("--partial", help="Accept completed = 0 (an interrupted run).")
+    ] = False,
+):
+    """Check a result file against the result-file contract: exit 0 ('ok') or 1 (problems)."""
+    from liqsim.output.contract import contract_problems
+
+    problems = contract_problems(result, partial=partial)
+    for line in problems:
+        typer.echo(f"{result}: {line}")
+    if problems:
+        raise typer.Exit(1)
+    typer.echo("ok")
 
 
 def entry() -> None:  # pragma: no cover - console entry for `python -m liqsim`

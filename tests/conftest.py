@@ -9,9 +9,6 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-CHECK_RESULT = SHARED / "tools" / "check_result.py"
-
 
 @pytest.fixture(autouse=True, scope="session")
 def _packing_cache(tmp_path_factory):

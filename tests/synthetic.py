@@ -259,6 +259,8 @@ def make_dataset(sc: Scenario | None = None) -> xr.Dataset:
         "porosity": var("porosity", tz, porosity),
         "pressure": var("pressure", tz, pressure),
         "pressure_gradient": var("pressure_gradient", tz, gradient),
+        # docs/physics.md §4: u_sz = (κ0/η) ∂P'/∂z where the layer drains freely
+        "drained_velocity": var("drained_velocity", tz, sc.kappa0 / ETA * gradient),
         "shear_stress": var("shear_stress", tz, shear),
         "grain_count": var("grain_count", tz, grain_count),
         "sigma0": var("sigma0", ("z",), sigma0),

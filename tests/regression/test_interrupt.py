@@ -7,7 +7,6 @@ kills land inside checkpoint and result writes as often as between them.
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import random
 import signal
@@ -21,11 +20,12 @@ import netCDF4
 import numpy as np
 import pytest
 import yaml
-from conftest import CHECK_RESULT, tiny_spec_dict
+from conftest import tiny_spec_dict
 from typer.testing import CliRunner
 
 from liqsim.cli import app
 from liqsim.config import load_spec
+from liqsim.output.contract import contract_problems
 from liqsim.simulation import Callback, Simulation
 
 # samples of the subprocess run: the t = 0 sample plus one per 0.01 s
@@ -41,13 +41,6 @@ def _write_spec(folder: Path) -> Path:
     cfg = folder / "tiny.yaml"
     cfg.write_text(yaml.safe_dump(d))
     return cfg
-
-
-def _contract_problems(path: Path, partial: bool) -> list[str]:
-    spec = importlib.util.spec_from_file_location("check_result", CHECK_RESULT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.problems(str(path), partial=partial)
 
 
 def _read(path: Path) -> tuple[int, dict[str, np.ndarray]]:
@@ -94,7 +87,7 @@ def test_sigterm_exits_with_resume_hint_and_resumes(reference, tmp_path, monkeyp
     assert res.exit_code == 128 + signal.SIGTERM, res.output
     assert res.exception is None or isinstance(res.exception, SystemExit)
     assert "SIGTERM" in res.output and f"liqsim run {cfg} --resume -o {out}" in res.output
-    assert _contract_problems(out, partial=True) == []
+    assert contract_problems(out, partial=True) == []
     completed, fields = _read(out)
     assert completed == 0 and len(fields["time"]) == 5
     _assert_prefix(fields, ref)
@@ -106,7 +99,7 @@ def test_sigterm_exits_with_resume_hint_and_resumes(reference, tmp_path, monkeyp
     completed, fields = _read(out)
     assert completed == 1
     _assert_prefix(fields, ref, N_SAMPLES)
-    assert _contract_problems(out, partial=False) == []
+    assert contract_problems(out, partial=False) == []
 
 
 def _send_at(n: int, signum: int):
@@ -143,7 +136,7 @@ def test_sigint_subprocess_leaves_partial_file_and_resumes(reference, tmp_path):
         pytest.skip("the run finished before the signal arrived (machine too fast)")
     assert proc.returncode == 130, err
     assert "Traceback" not in err and "--resume" in err and str(out) in err
-    assert _contract_problems(out, partial=True) == []
+    assert contract_problems(out, partial=True) == []
     completed, fields = _read(out)
     with h5py.File(ckpt) as f:
         n = int(f.attrs["samples_written"])

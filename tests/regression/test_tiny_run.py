@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 
@@ -10,17 +9,11 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import CHECK_RESULT, tiny_spec_dict
+from conftest import tiny_spec_dict
 from typer.testing import CliRunner
 
 from liqsim.cli import app
-
-
-def _contract_problems(path, partial=False):
-    spec = importlib.util.spec_from_file_location("check_result", CHECK_RESULT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.problems(str(path), partial=partial)
+from liqsim.output.contract import contract_problems
 
 
 @pytest.fixture(scope="module")
@@ -36,11 +29,11 @@ def tiny_result(tmp_path_factory):
 
 
 def test_contract(tiny_result):
-    assert _contract_problems(tiny_result) == []
+    assert contract_problems(tiny_result) == []
 
 
-def test_contract_script_passes(tiny_result):
-    proc = subprocess.run([sys.executable, str(CHECK_RESULT), str(tiny_result)],
+def test_liqsim_check_passes(tiny_result):
+    proc = subprocess.run([sys.executable, "-m", "liqsim", "check", str(tiny_result)],
                           capture_output=True, text=True)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert proc.stdout.strip() == "ok"

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -16,12 +15,6 @@ import xarray as xr
 from liqsim.analysis import analyze_dataset, analyze_file
 from tests.synthetic import Scenario, make_dataset, sine_event
 
-CHECK_RESULT = Path(
-    os.environ.get(
-        "LIQSIM_CHECK_RESULT",
-        Path(__file__).resolve().parents[3] / "shared" / "tools" / "check_result.py",
-    )
-)
 FIGURES = {
     "settling_velocity.png",
     "horizontal_velocity.png",
@@ -34,11 +27,9 @@ FIGURES = {
 
 
 def check_result(path: Path) -> str:
-    """Run the shared contract checker in a fresh process; its output ('ok' or problems)."""
-    if not CHECK_RESULT.is_file():
-        pytest.skip(f"contract checker not found at {CHECK_RESULT}")
+    """`liqsim check` in a fresh process: its output ('ok' or the problems)."""
     run = subprocess.run(
-        [sys.executable, str(CHECK_RESULT), str(path)], capture_output=True, text=True
+        [sys.executable, "-m", "liqsim", "check", str(path)], capture_output=True, text=True
     )
     return run.stdout.strip() + run.stderr.strip()
 

@@ -7,7 +7,6 @@ settlement tolerance is asserted and the measured error printed (`pytest -s`).
 from __future__ import annotations
 
 import csv
-import importlib.util
 import sys
 import time
 from pathlib import Path
@@ -19,9 +18,9 @@ import xarray as xr
 from liqsim.config import build_spec, load_spec
 from liqsim.errors import LiqsimError
 from liqsim.front import run_front
+from liqsim.output.contract import contract_problems
 
 REPO = Path(__file__).resolve().parents[2]
-CHECK_RESULT = REPO.parent / "shared" / "tools" / "check_result.py"
 
 H, PHI0, DPHI, KAPPA0, D = 5.0, 0.40, 0.004, 5.0e-11, 2.0e-4
 PHI_C = PHI0 - DPHI
@@ -30,13 +29,6 @@ U_TERMINAL = KAPPA0 / ETA * (1 - PHI0) * (RHO_S - RHO_F) * G  # 4.83e-4 m/s
 U_FRONT = (1 - PHI0) / DPHI * U_TERMINAL  # 0.0724 m/s
 FULL_SETTLEMENT = H * DPHI / (1 - PHI_C)  # 33.1 mm
 WALL_LIMIT = 10.0  # s: "finish in seconds"
-
-
-def check_result_problems(path: Path) -> list[str]:
-    spec = importlib.util.spec_from_file_location("check_result", CHECK_RESULT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.problems(str(path))
 
 
 def ev(ds: xr.Dataset, name: str):
@@ -100,7 +92,7 @@ def test_settlement_cut_off_by_end_of_shaking(tmp_path):
     assert float(ev(ds, "front_end")[0]) == pytest.approx(U_FRONT * 30.0, rel=1e-9)
     assert ds.attrs["u_terminal"] == pytest.approx(U_TERMINAL, rel=1e-12)
     assert ds.attrs["front_velocity_theory"] == pytest.approx(U_FRONT, rel=1e-12)
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
     assert int(ds.attrs["completed"]) == 1
 
 
@@ -122,7 +114,7 @@ def test_settlement_when_front_sweeps_layer(tmp_path):
     assert np.all(ds.u_sz.values[late] == 0.0)
     interior = ds.z.values < ds.surface_height.values[-1] - ds.attrs["grid_dz"]
     assert ds.porosity.values[-1, interior] == pytest.approx(PHI_C, abs=1e-12)
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
     assert int(ds.attrs["completed"]) == 1
 
 
@@ -193,7 +185,7 @@ def test_water_table_below_surface(tmp_path, water_level):
     assert ds.sigma0.values[top] == pytest.approx(
         (1 - PHI0) * RHO_S * G * np.clip(H - ds.z.values[top], 0, None), rel=1e-9, abs=1e-9
     )
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
 
 
 def test_until_then_weaker_event_continues(tmp_path):
@@ -226,7 +218,7 @@ def test_until_then_weaker_event_continues(tmp_path):
     assert front_now + 0.5 * dz - 1e-9 <= z_settle.min() <= front_now + 1.5 * dz
     total = U_TERMINAL * (end[0] + 20.0)
     assert float(ds.settlement[-1]) == pytest.approx(total, rel=1e-9)
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
     assert wall < WALL_LIMIT
 
 
@@ -258,7 +250,7 @@ def test_stronger_event_recompacts_from_z0(tmp_path):
     assert ev(ds, "front_end")[1] == pytest.approx(fast * 10.0, rel=1e-9)
     swept = ds.z.values < 0.9 * fast * 10.0
     assert ds.porosity.values[-1, swept] == pytest.approx(phi_c2, abs=1e-12)
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
 
 
 def test_constant_delta_phi_stronger_event_has_nothing_to_recompact(tmp_path):
@@ -327,7 +319,7 @@ def test_small_layer_uses_dem_bins(tmp_path):
     assert ds.sizes["z"] == int(np.ceil(1.44 / dz)) + 1
     assert ds.z.values == pytest.approx((np.arange(ds.sizes["z"]) + 0.5) * dz)
     assert ds.attrs["grid_rule"].startswith("bins of output.bin_height")
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
 
 
 def test_record_waveform(tmp_path):
@@ -344,13 +336,13 @@ def test_record_waveform(tmp_path):
     assert ev(ds, "pgv")[0] == pytest.approx(pgv, rel=0.01)
     assert ev(ds, "seismic_power")[0] == pytest.approx(RHO_S * pgv**2 / 4 * 2.0, rel=0.02)
     assert float(ds.settlement[-1]) == pytest.approx(U_TERMINAL * 10.0, rel=1e-9)
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
 
 
 def test_config_file_runs(tmp_path):
     spec = load_spec(REPO / "configs" / "field_front.yaml")
     ds, wall, path = run(spec, tmp_path)
-    assert check_result_problems(path) == []
+    assert contract_problems(path) == []
     assert wall < WALL_LIMIT
     assert ds.attrs["model"] == "front"
 
@@ -402,7 +394,7 @@ def test_cli_run(tmp_path):
         app, ["run", str(REPO / "configs" / "field_front.yaml"), "-o", str(out), "--quiet"]
     )
     assert result.exit_code == 0, result.output
-    assert check_result_problems(out) == []
+    assert contract_problems(out) == []
     bad = CliRunner().invoke(
         app,
         [
