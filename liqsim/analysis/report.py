@@ -28,12 +28,12 @@ def _seconds(value: float | None, decimals: int | None = None) -> str:
 def _pressure_line(summary: dict[str, Any]) -> str:
     ratio = _number(summary.get("max_pressure_ratio"))
     if ratio is not None:
-        return f"max P'/σ0 {ratio:.3g}"
+        return f"max P'/σ0 {ratio:#.3g}"
     mode = summary.get("mode")
     loss = _number(summary.get("max_stress_loss"))
     why = f"{mode} mode, no dynamic pore pressure" if mode in ("hpp", "dry") else "not measured"
     if loss is not None:
-        return f"max P'/σ0 n/a ({why}); max contact-stress loss {loss:.3g}"
+        return f"max P'/σ0 n/a ({why}); max contact-stress loss {loss:#.3g}"
     return f"max P'/σ0 n/a ({why})"
 
 
@@ -80,7 +80,7 @@ def run_report(path: str | Path, plots_dir: str = "plots") -> list[str]:
     duration = float(time[-1] - time[0]) if time.size else None
     wall = _number(ds.attrs.get("wall_seconds"))
     settlement = _number(summary.get("settlement"))
-    shown = "n/a" if settlement is None else f"{1e3 * settlement:.3g} mm"
+    shown = "n/a" if settlement is None else f"{1e3 * settlement:#.3g} mm"
     figures = shlex.join(["liqsim", "analyze", str(path), "--plots", plots_dir])
     return [
         f"simulated {_seconds(duration, 2)} in {_seconds(wall)} wall time",

@@ -12,6 +12,7 @@ import yaml
 from conftest import tiny_spec_dict
 from typer.testing import CliRunner
 
+from liqsim.analysis.report import run_report
 from liqsim.cli import app
 from liqsim.output.contract import contract_problems
 
@@ -24,7 +25,7 @@ def tiny_result(tmp_path_factory):
     out = d / "tiny.nc"
     res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(out), "--quiet"])
     assert res.exit_code == 0, res.output
-    assert str(out) in res.output
+    assert res.stdout == f"{out}\n"  # --quiet: only the path
     return out
 
 
@@ -63,11 +64,16 @@ def test_packing_is_cached_and_reused(tmp_path):
     cfg.write_text(yaml.safe_dump(tiny_spec_dict()))
     runner = CliRunner()
     outs = []
-    for k in range(2):
+    for k, flags in enumerate((["--quiet"], [])):
         out = tmp_path / f"r{k}.nc"
-        res = runner.invoke(app, ["run", str(cfg), "-o", str(out), "--quiet"])
+        res = runner.invoke(app, ["run", str(cfg), "-o", str(out), *flags])
         assert res.exit_code == 0, res.output
         outs.append(xr.open_dataset(out))
+    # --quiet prints only the path; without it the run ends with what happened
+    lines = res.stdout.splitlines()
+    assert lines[0] == str(out) and lines[1:] == [f"  {x}" for x in run_report(out)]
+    assert lines[1].startswith("  simulated 0.50 s in ")
+    assert lines[-1] == f"  figures: liqsim analyze {out} --plots plots"
     assert outs[0].attrs["packing"] == outs[1].attrs["packing"]
     # same spec, same seed, same packing: identical fields
     np.testing.assert_array_equal(outs[0].u_sx.values, outs[1].u_sx.values)
