@@ -120,15 +120,30 @@ def settlement_break(
     )
 
 
+# Δφ_balance and Δφ may differ by this fraction before `analyze` flags them (issue: scene A)
+BALANCE_TOLERANCE = 0.25
+
+
 @dataclass(frozen=True)
 class PorosityJump:
-    """Porosity of the sub-layers the front swept, before (φ0) and after (φc) it passed."""
+    """Porosity of the sub-layers the front swept: initial (φ0) and final at rest (φc).
+
+    `status` is `ok` when Δφ was measured with an error below its value, `unmeasurable`
+    when its error reaches its value (or fewer than three sub-layers qualify, too few for
+    an error), and `no_front` without a front or without a swept sub-layer.
+    """
 
     phi0: float | None
     phi_c: float | None
     delta_phi: float | None
     delta_phi_error: float | None
     n_layers: int
+    status: str = "no_front"
+
+    @property
+    def measured(self) -> bool:
+        """True when Δφ is larger than its error."""
+        return self.status == "ok"
 
 
 def porosity_jump(
@@ -140,17 +155,25 @@ def porosity_jump(
     t_start: float,
     t_stop: float,
     options: AnalysisOptions | None = None,
+    settling: np.ndarray | None = None,
 ) -> PorosityJump:
-    """φ0, φc and Δφ from the porosity field above and below the front.
+    """φ0, φc and Δφ per swept sub-layer: its porosity before the front, and at rest after.
 
-    Each sub-layer the fitted front swept (at least one sub-layer above its start and below
-    its end, and 1.5 sub-layers below the lowest surface) is averaged in time while the front
-    is below it (from `t_start` to its crossing time minus a margin) and after the front has
-    passed (from the crossing plus the margin to `t_stop`); the margin is the larger of half
-    a time window and the time the front takes to cross one sub-layer. φ0 and φc are the
-    means over sub-layers, Δφ the mean of their per-sub-layer difference, and its error the
-    standard error of that mean. The same sub-layers on both sides cancel the depth structure
-    of the packing.
+    The swept sub-layers are those whose centre lies between the fitted front's start z0 and
+    its end z_front_end, and 1.5 sub-layers below the lowest surface. For each, φ0 is its
+    porosity at the event start `t_start`, before the front reaches it: the value at
+    `t_start` of a straight line through the samples of the first time window (compaction
+    may already be under way). φc is its mean porosity over the last time window of the
+    event's span (up to `t_stop`, the next event or the end of the record), when the
+    sub-layer is at rest: the front passed it at least one window earlier and, if
+    `settling` is given, its smoothed normalised settling velocity over that window is below
+    half the front threshold. A sub-layer the front reaches within the first window has no
+    "before" and is left out. Initial against final counts the compaction that happens ahead
+    of a thick front and the relaxation behind it, which windows next to the front's
+    crossing miss. Δφ is the mean per-sub-layer difference φ0 − φc, φ0 and φc the means, and
+    `delta_phi_error` the standard error of the mean difference over sub-layers (they
+    compact unequally, and that scatter dominates the error). Comparing each sub-layer with
+    itself cancels the depth structure of the packing.
 
     Parameters
     ----------
@@ -163,6 +186,8 @@ def porosity_jump(
     t_start, t_stop : float
         Span (s) of the event: its start and the start of the next event (or record end).
     options : AnalysisOptions, optional
+    settling : ndarray, shape (nt, nz), optional
+        Smoothed normalised settling velocity (`smoothed_settling`), for the rest check.
 
     Returns
     -------
@@ -172,36 +197,93 @@ def porosity_jump(
     none = PorosityJump(None, None, None, None, 0)
     if not fit.found or fit.velocity <= 0:
         return none
+    w = options.time_window
     dz = float(np.median(np.diff(z))) if z.size > 1 else 0.0
     span = (time >= t_start) & (time <= t_stop)
     top = float(np.nanmin(surface[span])) if span.any() else math.nan
-    band = (z >= fit.z_start + dz) & (z <= fit.z_end - dz) & (z <= top - 1.5 * dz)
-    if not band.any():
+    band = (z >= fit.z_start) & (z <= fit.z_end) & (z <= top - 1.5 * dz)
+    crossing = fit.crossing_time(z)
+    first = span & (time <= t_start + w)
+    last = span & (time >= t_stop - w)
+    band &= (crossing >= t_start + w) & (crossing <= t_stop - 2 * w)
+    if settling is not None and last.any():
+        with np.errstate(invalid="ignore"):
+            moving = np.nanmean(settling[last], axis=0)
+        band &= ~(moving >= 0.5 * options.threshold)
+    if not band.any() or first.sum() < 1 or last.sum() < 1:
         return none
-    zb = z[band]
-    phi = porosity[:, band]
-    crossing = fit.crossing_time(zb)
-    margin = max(0.5 * options.time_window, dz / fit.velocity)
-    t = time[:, None]
-    before = span[:, None] & (t <= crossing[None, :] - margin) & np.isfinite(phi)
-    after = span[:, None] & (t >= crossing[None, :] + margin) & np.isfinite(phi)
-    nb, na = before.sum(axis=0), after.sum(axis=0)
-    use = (nb >= 3) & (na >= 3)
+    with np.errstate(invalid="ignore"):
+        phi_before = _value_at_start(time[first] - t_start, porosity[first][:, band])
+        phi_after = np.nanmean(porosity[last][:, band], axis=0)
+    use = np.isfinite(phi_before) & np.isfinite(phi_after)
     if not use.any():
         return none
-    with np.errstate(invalid="ignore", divide="ignore"):
-        phi_before = np.where(before, phi, 0.0).sum(axis=0) / nb
-        phi_after = np.where(after, phi, 0.0).sum(axis=0) / na
     diff = (phi_before - phi_after)[use]
     k = int(use.sum())
-    error = float(np.std(diff, ddof=1) / math.sqrt(k)) if k > 1 else None
+    delta = float(diff.mean())
+    error = float(np.std(diff, ddof=1) / math.sqrt(k)) if k >= 3 else None
+    measured = error is not None and delta > 0 and error < delta
     return PorosityJump(
         phi0=float(phi_before[use].mean()),
         phi_c=float(phi_after[use].mean()),
-        delta_phi=float(diff.mean()),
+        delta_phi=delta,
         delta_phi_error=error,
         n_layers=k,
+        status="ok" if measured else "unmeasurable",
     )
+
+
+def _value_at_start(tau: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Per column, the least-squares line through (tau, values) at tau = 0 (the column mean
+    when there are fewer than three finite samples or tau does not vary)."""
+    ok = np.isfinite(values)
+    n = ok.sum(axis=0)
+    tt = np.where(ok, tau[:, None], 0.0)
+    vv = np.where(ok, values, 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tm = tt.sum(axis=0) / n
+        vm = vv.sum(axis=0) / n
+        dt = np.where(ok, tau[:, None] - tm, 0.0)
+        stt = (dt * dt).sum(axis=0)
+        slope = (dt * (vv - vm)).sum(axis=0) / stt
+        line = vm - slope * tm
+    return np.where((n >= 3) & (stt > 0), line, vm)
+
+
+def balance_delta_phi(
+    time: np.ndarray, settlement: np.ndarray, fit: FrontFit, phi0: float | None
+) -> float | None:
+    """Δφ that mass balance requires from the settlement and the front over [t_i, t_f].
+
+    A front rising at u_front leaves the grains below it at rest with porosity φc while
+    those above settle at u_s with porosity φ0; solid volume crossing the front per unit
+    time and area is the same on both sides, (1 − φ0)(u_front + u_s) = (1 − φc) u_front,
+    so (φ0 − φc) u_front = (1 − φ0) u_s. Over [t_i, t_f] the surface settles by
+    s = u_s (t_f − t_i) and the front rises by R = u_front (t_f − t_i), hence
+
+        Δφ_balance = (1 − φ0) s / R   (= (1 − φc) s / (R + s), the same number).
+
+    Parameters
+    ----------
+    time, settlement : ndarray, shape (nt,)
+        The record's settlement (m, positive down).
+    fit : FrontFit
+    phi0 : float or None
+        Porosity above the front.
+
+    Returns
+    -------
+    float or None
+        None without a front, φ0 or finite settlement samples.
+    """
+    ok = np.isfinite(settlement)
+    if not fit.found or phi0 is None or fit.velocity <= 0 or ok.sum() < 2:
+        return None
+    s = np.interp([fit.t_i, fit.t_f], time[ok], settlement[ok])
+    rise = fit.velocity * (fit.t_f - fit.t_i)
+    if not rise > 0:
+        return None
+    return float((1.0 - phi0) * (s[1] - s[0]) / rise)
 
 
 def initial_porosity(

@@ -9,6 +9,9 @@ import numpy as np
 import xarray as xr
 
 from liqsim.analysis.compaction import (
+    BALANCE_TOLERANCE,
+    PorosityJump,
+    balance_delta_phi,
     initial_porosity,
     porosity_jump,
     settlement_break,
@@ -74,6 +77,25 @@ def _stall_height(
     return float(np.median(height[near]))
 
 
+def _balance_check(jump: PorosityJump, expected: float | None) -> dict[str, Any]:
+    """Measured Δφ beside the mass balance's, and whether they agree within 25%."""
+    ratio = _ratio(jump.delta_phi, expected) if expected and expected > 0 else None
+    consistent = None if ratio is None else abs(ratio - 1.0) <= BALANCE_TOLERANCE
+    warning = None
+    if consistent is False:
+        warning = (
+            f"delta_phi {jump.delta_phi:.4g} (porosity) and {expected:.4g} (mass balance: "
+            f"settlement over front rise in [t_i, t_f]) differ by more than "
+            f"{BALANCE_TOLERANCE:.0%}; the front velocity theory rests on the former"
+        )
+    return {
+        "delta_phi_balance": expected,
+        "delta_phi_balance_ratio": ratio,
+        "delta_phi_consistent": consistent,
+        "delta_phi_warning": warning,
+    }
+
+
 def _analyze_event(
     analysis: Analysis, ev: ScheduleEvent, t_stop: float, stress: np.ndarray | None
 ) -> EventAnalysis:
@@ -90,7 +112,15 @@ def _analyze_event(
     t_from = fit.t_i if fit.found else ev.start
     settle = settlement_break(rec.time, rec.settlement, t_from, t_stop, opt)
     jump = porosity_jump(
-        rec.time, rec.z, rec.porosity, rec.surface_height, fit, ev.start, t_stop, opt
+        rec.time,
+        rec.z,
+        rec.porosity,
+        rec.surface_height,
+        fit,
+        ev.start,
+        t_stop,
+        opt,
+        settling=analysis.settling,
     )
     phi0 = jump.phi0
     if phi0 is None:
@@ -104,7 +134,12 @@ def _analyze_event(
         p_max = None
     s_max = window_max(stress, rec.time, ev.start, ev.end)
     verdict = classify(fit.found, p_max, s_max, settle_ratio, shear, rec.pressure_available, opt)
-    theory = front_velocity_theory(jump.phi0, jump.phi_c, rec.u_terminal)
+    # the theory needs a Δφ larger than its error; an unmeasurable one gives no velocity
+    if jump.measured:
+        theory = front_velocity_theory(jump.phi0, jump.phi_c, rec.u_terminal)
+    else:
+        theory = None
+    balance = _balance_check(jump, balance_delta_phi(rec.time, rec.settlement, fit, phi0))
     theory_err = front_velocity_theory_error(theory, jump.delta_phi, jump.delta_phi_error)
     t_e_theory = None
     if fit.found and fit.velocity > 0:
@@ -143,6 +178,8 @@ def _analyze_event(
         "phi_c": jump.phi_c,
         "delta_phi": jump.delta_phi,
         "delta_phi_error": jump.delta_phi_error,
+        "delta_phi_status": jump.status,
+        **balance,
         "porosity_layers": jump.n_layers,
         "settling_velocity": u_settle,
         "settling_ratio": settle_ratio,
@@ -174,6 +211,11 @@ _PRIMARY_KEYS = (
     "phi_c",
     "delta_phi",
     "delta_phi_error",
+    "delta_phi_status",
+    "delta_phi_balance",
+    "delta_phi_balance_ratio",
+    "delta_phi_consistent",
+    "delta_phi_warning",
     "settlement_rate",
     "settling_velocity",
     "settling_ratio",
