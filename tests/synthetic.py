@@ -8,6 +8,16 @@ Porosity is phi_c in the swept band and phi0 elsewhere; P' = sigma0 above the fr
 sigma0(z_front) below it; the surface falls at u_terminal (mass conservation); horizontal
 velocity follows the wall below the front and is attenuated above it. Sub-layer values are
 averages over the sub-layer, so fronts and the surface fall between sub-layer centres.
+
+`Scenario` also makes the porosity field look like a real layer's (all off by default):
+a front of finite width (settling and compaction ramp over `front_width`), part of each
+swept sub-layer's compaction happening ahead of the front from the event start
+(`precompaction`), part relaxing behind it over `relax_time`, sub-layers that compact
+unequally (`delta_phi_scatter`), persistent per-sub-layer offsets of the packing
+(`layer_offsets`) and porosity noise correlated over `noise_time`. With any of them on,
+the settlement is the one mass conservation gives for the porosity field,
+s(t) = Σ_j (φ_j(0) − φ_j(t)) Δz / (1 − φ0), and the truth is the nominal Δφ = phi0 − phi_c
+(each swept sub-layer's initial minus final porosity averages to it).
 """
 
 from __future__ import annotations
@@ -68,6 +78,28 @@ class Scenario:
     noise: float = 1.0
     normal_stress: bool = True
     seed: int = 0
+    front_width: float = 0.0
+    precompaction: float = 0.0
+    relax_fraction: float = 0.0
+    relax_time: float = 0.0
+    delta_phi_scatter: float = 0.0
+    layer_offsets: float = 0.0
+    noise_time: float = 0.0
+
+    @property
+    def realistic(self) -> bool:
+        """True when any of the real-layer features of the porosity field is on."""
+        return any(
+            v > 0
+            for v in (
+                self.front_width,
+                self.precompaction,
+                self.relax_fraction,
+                self.delta_phi_scatter,
+                self.layer_offsets,
+                self.noise_time,
+            )
+        )
 
     @property
     def front_velocity(self) -> float:
@@ -168,6 +200,68 @@ def _wall(sc: Scenario, time: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return x, u
 
 
+def _ramp(x: np.ndarray) -> np.ndarray:
+    """0 below -1/2, 1 above 1/2, linear in between."""
+    return np.clip(x + 0.5, 0.0, 1.0)
+
+
+def _correlated_noise(rng: np.random.Generator, shape: tuple, dt: float, tau: float):
+    """Unit-variance Gaussian noise along axis 0, exponentially correlated over `tau` (s)."""
+    white = rng.standard_normal(shape)
+    if tau <= 0:
+        return white
+    rho = math.exp(-dt / tau)
+    out = np.empty(shape)
+    out[0] = white[0]
+    scale = math.sqrt(1.0 - rho * rho)
+    for n in range(1, shape[0]):
+        out[n] = rho * out[n - 1] + scale * white[n]
+    return out
+
+
+def _realistic_compaction(
+    sc: Scenario, time: np.ndarray, z: np.ndarray, rng: np.random.Generator
+) -> np.ndarray:
+    """Porosity drop (time, z) of every sub-layer, summed over the events' fronts.
+
+    Per event with a front: the front's centre z_f(t) rises from z0 at u_front between t_i
+    and t_stop and stays there after; the share of the compaction a sub-layer has had is
+    the ramp of (z_f − z)/front_width (a step for zero width), passed through a first-order
+    lag for the `relax_fraction` that relaxes behind the front; `precompaction` of it
+    instead happens linearly from the event start until the front's leading edge arrives.
+    Each sub-layer's Δφ is the nominal one times (1 + delta_phi_scatter × N(0, 1)), at
+    least 0.
+    """
+    nz = z.size
+    drop = np.zeros((time.size, nz))
+    if sc.rigid:
+        return drop
+    factor = np.clip(1.0 + sc.delta_phi_scatter * rng.standard_normal(nz), 0.0, None)
+    dphi = (sc.phi0 - sc.phi_c) * factor
+    u_f = sc.front_velocity
+    width = max(sc.front_width, 1e-9)
+    lag = 1.0 - math.exp(-sc.dt / sc.relax_time) if sc.relax_time > 0 else 1.0
+    for ev in truth(sc):
+        if ev.t_i is None:
+            continue
+        zf = ev.z0 + u_f * np.clip(time - ev.t_i, 0.0, ev.t_stop - ev.t_i)
+        zf = np.where(time >= ev.t_i, zf, -np.inf)
+        share = _ramp((zf[:, None] - z[None, :]) / width)  # (time, z)
+        final = share[-1]
+        lagged = np.empty_like(share)
+        lagged[0] = share[0]
+        for n in range(1, time.size):
+            lagged[n] = lagged[n - 1] + (share[n] - lagged[n - 1]) * lag
+        jump = (1 - sc.relax_fraction) * share + sc.relax_fraction * lagged
+        arrive = ev.t_i + (z - 0.5 * width - ev.z0) / u_f  # leading edge reaches z
+        arrive = np.maximum(arrive, ev.start + sc.dt)
+        ahead = np.clip((time[:, None] - ev.start) / (arrive - ev.start)[None, :], 0.0, 1.0)
+        ahead = np.where(time[:, None] >= ev.start, ahead, 0.0)
+        a = sc.precompaction
+        drop += dphi[None, :] * ((1 - a) * jump + a * final[None, :] * ahead)
+    return drop
+
+
 def make_dataset(sc: Scenario | None = None) -> xr.Dataset:
     """A complete, contract-conforming result dataset for scenario `sc`.
 
@@ -215,6 +309,16 @@ def make_dataset(sc: Scenario | None = None) -> xr.Dataset:
     comp_len = np.nan_to_num(_overlap(lo, hi, sc.z0, np.minimum(band_top[:, None], s2)))
     solid = ((1 - sc.phi0) * (filled - comp_len) + (1 - sc.phi_c) * comp_len) / sc.dz
     porosity = 1.0 - solid
+    if sc.realistic:
+        drop = _realistic_compaction(sc, time, z, rng)
+        offsets = sc.layer_offsets * rng.standard_normal(nz)
+        inside = filled > 0
+        porosity = np.where(inside, sc.phi0 + offsets[None, :] - drop, porosity)
+        # mass conservation: the layer's surface falls by what its sub-layers compacted
+        surface = sc.height - np.sum(drop * inside, axis=1) * sc.dz / (1 - sc.phi0)
+        if sc.front_width > 0:  # settling ramps over the front's width too
+            ramp = _ramp((z[None, :] - front[:, None]) / sc.front_width)
+            settling_frac = np.where(np.isfinite(front)[:, None] & inside, ramp, 0.0)
 
     wall_x, wall_u = _wall(sc, time)
     pgv = max(float(np.abs(wall_u).max()), 1e-12)
@@ -232,7 +336,8 @@ def make_dataset(sc: Scenario | None = None) -> xr.Dataset:
     s_max = float(sigma0.max())
     u_sz = u_sz + k * 0.3 * u_t * rng.standard_normal((nt, nz))
     u_sx = u_sx + k * 0.05 * pgv * rng.standard_normal((nt, nz))
-    porosity = porosity + k * 0.003 * rng.standard_normal((nt, nz)) * (filled > 0)
+    porosity_noise = _correlated_noise(rng, (nt, nz), sc.dt, sc.noise_time)
+    porosity = porosity + k * 0.003 * porosity_noise * (filled > 0)
     if sc.mode == "dpp":
         pressure = pressure + k * 0.02 * s_max * rng.standard_normal((nt, nz))
     effective = effective + k * 0.02 * s_max * rng.standard_normal((nt, nz))

@@ -14,6 +14,12 @@ from tests.synthetic import Scenario, make_dataset, sine_event, truth
 
 W = AnalysisOptions().time_window
 
+# |Δφ − truth| ≤ K_DPHI · delta_phi_error for every measured Δφ. Calibrated on 1000 random
+# draws of `realistic_scenario` (tests/unit/test_analysis_synthetic.py, docs/analysis.md §8):
+# the normalised error |Δφ − truth|/error has median 0.70, 90% quantile 1.84, 99% quantile
+# 3.5 and maximum 7.0, so K = 8 leaves a margin over the largest draw.
+K_DPHI = 8.0
+
 
 def _scenario(height, rise_time, phi0, delta_phi, t_i, z0, seed, **extra) -> Scenario:
     """A one-event scenario whose front needs about `rise_time` to reach the surface."""
@@ -59,6 +65,8 @@ def test_front_velocity_t_e_and_delta_phi_are_recovered(
     assert 0 < s["front_velocity_error"] < 0.05 * sc.front_velocity
     assert s["t_e"] == pytest.approx(expected.t_e, rel=0.05)
     assert s["delta_phi"] == pytest.approx(delta_phi, rel=0.20)
+    assert s["delta_phi_status"] == "ok"
+    assert abs(s["delta_phi"] - delta_phi) <= K_DPHI * s["delta_phi_error"]
     assert s["phi0"] == pytest.approx(phi0, abs=0.002)
     assert s["front_velocity_theory"] == pytest.approx(sc.front_velocity, rel=0.25)
     assert abs(s["t_i"] - expected.t_i) <= 0.5 * W + 0.05
@@ -161,3 +169,154 @@ def test_short_and_very_noisy_records_do_not_crash():
     # three times the noise: still a front, with a larger but honest error bar
     assert noisy["front_velocity"] == pytest.approx(Scenario().front_velocity, rel=0.1)
     assert noisy["front_velocity_error"] > 0
+
+
+# --- a realistic porosity field ------------------------------------------------------------
+
+
+def realistic_scenario(
+    height, rise_time, phi0, delta_phi, t_i, z0, reach, seed, **extra
+) -> Scenario:
+    """One event whose front has risen `reach` of the way to the surface when it ends
+    (reach < 1: the front stalls in the layer), with the real-layer features of `extra`."""
+    u_front = (height - z0) / rise_time
+    u_terminal = u_front * delta_phi / (1.0 - phi0)
+    duration = t_i + reach * (height - z0) / (u_front + u_terminal)
+    return Scenario(
+        height=height,
+        phi0=phi0,
+        phi_c=phi0 - delta_phi,
+        u_terminal=u_terminal,
+        t_i=t_i,
+        z0=z0,
+        schedule=(sine_event(round(duration, 2)),),
+        seed=seed,
+        layer_offsets=0.015,
+        noise_time=1.0,
+        **extra,
+    )
+
+
+REALISTIC = {
+    "height": st.floats(0.2, 0.4),
+    "rise_time": st.floats(2.0, 10.0),
+    "phi0": st.floats(0.40, 0.45),
+    "delta_phi": st.floats(0.003, 0.02),
+    "t_i": st.floats(0.2, 1.0),
+    "z0": st.floats(0.0, 0.03),
+    "reach": st.floats(0.3, 1.2),  # short swept bands and stalled fronts
+    "seed": st.integers(0, 2**16),
+    "front_width": st.floats(0.0, 0.05),
+    "precompaction": st.floats(0.0, 0.5),
+    "relax_fraction": st.floats(0.0, 0.5),
+    "relax_time": st.floats(0.1, 1.0),
+    "delta_phi_scatter": st.floats(0.0, 0.5),
+}
+
+
+def _draw(rng: np.random.Generator) -> dict:
+    """The same ranges as REALISTIC, drawn with numpy (for the calibration batch)."""
+    bounds = {
+        "height": (0.2, 0.4), "rise_time": (2.0, 10.0), "phi0": (0.40, 0.45),
+        "delta_phi": (0.003, 0.02), "t_i": (0.2, 1.0), "z0": (0.0, 0.03),
+        "reach": (0.3, 1.2), "front_width": (0.0, 0.05), "precompaction": (0.0, 0.5),
+        "relax_fraction": (0.0, 0.5), "relax_time": (0.1, 1.0),
+        "delta_phi_scatter": (0.0, 0.5),
+    }  # fmt: skip
+    out = {k: float(rng.uniform(*b)) for k, b in bounds.items()}
+    out["seed"] = int(rng.integers(2**16))
+    return out
+
+
+def _check_delta_phi(params: dict) -> dict:
+    """Δφ is either within K_DPHI errors of the truth or explicitly unmeasurable."""
+    sc = realistic_scenario(**params)
+    s = analyze_dataset(make_dataset(sc))
+    truth_dphi = params["delta_phi"]
+    status, d, err = s["delta_phi_status"], s["delta_phi"], s["delta_phi_error"]
+    if s["front_status"] != "ok":
+        assert status == "no_front" and d is None
+        return s
+    assert status in ("ok", "unmeasurable")
+    if err is None or d is None or err >= d:
+        assert status == "unmeasurable"
+        assert s["front_velocity_theory"] is None and s["front_velocity_ratio"] is None
+    else:
+        assert status == "ok"
+        assert abs(d - truth_dphi) <= K_DPHI * err, (d, err, truth_dphi)
+        assert s["front_velocity_theory"] is not None
+    return s
+
+
+@settings(max_examples=25, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
+@given(**REALISTIC)
+def test_realistic_delta_phi_is_within_its_error_or_unmeasurable(**params):
+    _check_delta_phi(params)
+
+
+@pytest.mark.slow
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(**REALISTIC)
+def test_realistic_delta_phi_explored(**params):
+    """The same, with hypothesis free to explore (a new random set of inputs every run)."""
+    _check_delta_phi(params)
+
+
+def test_realistic_delta_phi_error_is_calibrated():
+    """Over 300 fixed random draws the reported error describes the actual error: the
+    normalised error |Δφ − truth|/error has median below 1 (0.67 for a Gaussian) and its
+    90% quantile below 2.5 (1.64 for a Gaussian), the mean relative error is within 5%
+    (no bias from the front width, the compaction ahead of and behind the front, or the
+    stall), and few draws are unmeasurable. Averages over windows next to the front's
+    crossing, the estimator this one replaced, fail it (mean relative error −14%,
+    normalised error 90% quantile 3.8, maximum 97)."""
+    rng = np.random.default_rng(2026)
+    normalised, relative, unmeasurable = [], [], 0
+    for _ in range(300):
+        params = _draw(rng)
+        s = _check_delta_phi(params)
+        if s["delta_phi_status"] == "ok":
+            normalised.append(abs(s["delta_phi"] - params["delta_phi"]) / s["delta_phi_error"])
+            relative.append(s["delta_phi"] / params["delta_phi"] - 1.0)
+        elif s["delta_phi_status"] == "unmeasurable":
+            unmeasurable += 1
+    normalised, relative = np.array(normalised), np.array(relative)
+    quantiles = np.quantile(normalised, [0.5, 0.9, 0.99, 1.0]).round(2)
+    print(
+        f"normalised error quantiles 50/90/99/max {quantiles}; relative error mean "
+        f"{relative.mean():+.3f} s.d. {relative.std():.3f}; unmeasurable {unmeasurable}"
+    )
+    assert normalised.size >= 270
+    assert np.median(normalised) < 1.0
+    assert np.quantile(normalised, 0.9) < 2.5
+    assert abs(relative.mean()) < 0.05
+    assert unmeasurable <= 15
+
+
+def test_delta_phi_below_the_noise_is_unmeasurable():
+    """Δφ = 0.0005 under the realistic porosity noise: the error exceeds the value and
+    analyze says so instead of giving a theory velocity from it."""
+    params = dict(height=0.3, rise_time=4.0, phi0=0.43, delta_phi=0.0005, t_i=0.5, z0=0.0,
+                  reach=0.6, seed=3, front_width=0.03, delta_phi_scatter=0.3)  # fmt: skip
+    s = _check_delta_phi(params)
+    assert s["front_status"] == "ok"
+    assert s["delta_phi_status"] == "unmeasurable"
+
+
+def test_mass_balance_delta_phi_matches_the_front_theory():
+    """On the ideal generator (sharp front, settlement from the theory) the mass balance
+    (1 − φ0) s / R over [t_i, t_f] gives the true Δφ (rel. 5%: t_i, t_f and the fitted
+    velocity are measured) and analyze finds the porosity's Δφ consistent with it; a layer
+    whose settlement is twice what its porosity change holds is flagged."""
+    sc = Scenario()
+    s = analyze_dataset(make_dataset(sc))
+    assert s["delta_phi_balance"] == pytest.approx(sc.phi0 - sc.phi_c, rel=0.05)
+    assert s["delta_phi_consistent"] is True and s["delta_phi_warning"] is None
+    ds = make_dataset(sc)
+    ds["settlement"] = 2 * ds["settlement"]
+    bad = analyze_dataset(ds)
+    assert bad["delta_phi_balance"] == pytest.approx(2 * (sc.phi0 - sc.phi_c), rel=0.05)
+    assert bad["delta_phi_balance_ratio"] == pytest.approx(0.5, rel=0.1)
+    assert bad["delta_phi_consistent"] is False
+    assert "mass balance" in bad["delta_phi_warning"]
