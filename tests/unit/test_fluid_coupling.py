@@ -69,8 +69,10 @@ def test_uniform_settling_gives_the_drained_gradient(scheme: str) -> None:
 
 @pytest.mark.parametrize("scheme", ["backward_euler", "crank_nicolson", "quasi_static"])
 def test_fluid_volume_balance_with_random_grain_motion(scheme: str) -> None:
-    """Random displacements: each update's outflow through the water level equals the
-    skeleton's volume loss minus the storage rate (rel. 1e-10 of the loss rate scale)."""
+    """Random displacements: the bookkeeping of `balance()` closes, outflow = solid source −
+    storage rate (rel. 1e-10). The solver defines the outflow as the residual of the top
+    row's balance, so this holds whatever the source is; that the outflow is the volume the
+    skeleton actually lost is checked against the grains in the next test."""
     c, x, z, r, nm = coupling(scheme)
     rng = np.random.default_rng(4)
     for _ in range(5):
@@ -83,6 +85,40 @@ def test_fluid_volume_balance_with_random_grain_motion(scheme: str) -> None:
         scale = np.sum(np.abs(c.source)) * c.grid.thickness
         assert abs(b["outflow"] - (b["solid_source"] - b["storage_rate"])) < 1e-10 * scale
         assert np.all(np.isfinite(c.pressure)) and np.all(c.pressure[-1] == 0.0)
+
+
+def _solid_top(z: np.ndarray, r: np.ndarray, nm: int) -> float:
+    """Height of the top of the mobile grains (m): where the skeleton ends."""
+    return float(np.max(z[:nm] + r[:nm]))
+
+
+@pytest.mark.parametrize(
+    ("scheme", "updates", "tol"), [("quasi_static", 1, 1e-10), ("backward_euler", 30, 1e-8)]
+)
+@pytest.mark.parametrize("settle", [-2.0e-3, 1.0e-3])  # compaction, dilation (m/s at the top)
+def test_outflow_is_the_skeletons_volume_loss(scheme: str, updates: int, tol: float, settle):
+    """Grains move at random below the top row (vertical and horizontal, per grain) while
+    the top row moves down (or up) by `settle` × interval. The skeleton's volume change is
+    read off the grains, independently of the grid: the top of the grain layer moves by
+    Δh, so the layer of width L loses L t (−Δh)/interval of volume per unit time (t the slab
+    thickness), and in the steady drained state that is the fluid expelled through the
+    water level. Quasi-static: rel. 1e-10; backward Euler after 30 updates (the slowest
+    mode decays by 0.25 per update): rel. 1e-8."""
+    c, x, z, r, nm = coupling(scheme)
+    rng = np.random.default_rng(12)
+    dx = np.zeros_like(x)
+    dz = np.zeros_like(x)
+    top_row = np.isclose(z, z[:nm].max()) & (np.arange(x.size) < nm)
+    inner = (np.arange(x.size) < nm) & ~top_row
+    dx[:nm] = rng.normal(0.0, 1e-6, nm)
+    dz[inner] = rng.normal(-3e-7, 1e-6, int(inner.sum()))
+    dz[top_row] = settle * INTERVAL
+    delta_h = _solid_top(z + dz, r, nm) - _solid_top(z, r, nm)
+    assert delta_h == pytest.approx(settle * INTERVAL, rel=1e-12)
+    loss = -c.grid.width * c.grid.thickness * delta_h / INTERVAL  # m³/s
+    for _ in range(updates):
+        c.update(INTERVAL, x, z, r, dx, dz, None, None, nm)
+    assert c.balance()["outflow"] == pytest.approx(loss, rel=tol)
 
 
 def test_velocities_used_when_no_displacement_is_given() -> None:

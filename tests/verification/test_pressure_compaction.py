@@ -71,12 +71,14 @@ def test_steady_parabolic_profile_and_balance(scheme: str, linear_solver: str) -
 @pytest.mark.parametrize("scheme", ["backward_euler", "crank_nicolson", "explicit"])
 def test_transient_balance_every_step(scheme: str) -> None:
     """During the transient, every step conserves fluid volume to round-off:
-    outflow + ∫βφ ∂P'/∂t dA = −∫∇·u_s dA (rel. 1e-10), while the outflow grows from
-    zero to the skeleton's loss. The cumulative outflow is checked the same way."""
+    outflow + ∫βφ ∂P'/∂t dA = −c L H (rel. 1e-10), the volume the skeleton loses per unit
+    time at the prescribed strain rate c (written out here, not summed from the source the
+    solver is given), while the outflow grows from zero to that loss. The cumulative
+    outflow is checked the same way."""
     grid, solver, source = setup(scheme, "splu")
     dt = 0.9 * solver.stable_dt_explicit() if scheme == "explicit" else 0.002 * H**2 / D
     p = np.zeros(grid.shape)
-    lost = -float(np.sum(source))
+    lost = -RATE * WIDTH * H  # 0.05/s x 0.8 m x 0.28 m = 1.12e-2 m²/s
     total_out = total_storage = 0.0
     outflows = []
     for _ in range(200):
