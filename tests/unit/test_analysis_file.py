@@ -63,12 +63,13 @@ def test_analyze_file_writes_json_group_and_figures(result_file, tmp_path):
         assert group.attrs["liquefied"] == 1
         assert group.attrs["front_velocity"] == pytest.approx(summary["front_velocity"])
         assert json.loads(group.attrs["summary_json"])["t_e"] == summary["t_e"]
-    assert check_result(result_file) == "ok"
     assert {p.name for p in plots.iterdir()} == FIGURES
     for name in FIGURES:
         data = (plots / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
     assert sorted(Path(p).name for p in summary["figures"]) == sorted(FIGURES)
+    # last: the contract checker may be missing (skip), which must not drop the checks above
+    assert check_result(result_file) == "ok"
 
 
 def test_analyze_file_twice_gives_the_same_file(tmp_path):
