@@ -262,14 +262,17 @@ def analyze(
     from liqsim.analysis import analyze_file
 
     summary = analyze_file(result, json_path=json_path, plots_dir=plots)
-    keys = ("classification", "liquefied", "front_velocity", "front_velocity_theory", "t_i",
-            "t_f", "t_e", "phi0", "phi_c", "delta_phi", "settlement", "u_terminal",
-            "settling_velocity", "max_pressure_ratio", "deborah")  # fmt: skip
+    keys = ("classification", "liquefied", "front_velocity", "front_velocity_theory",
+            "front_velocity_ratio", "t_i", "t_f", "t_e", "phi0", "phi_c", "delta_phi",
+            "delta_phi_error", "delta_phi_status", "delta_phi_balance", "settlement",
+            "u_terminal", "settling_velocity", "max_pressure_ratio", "deborah")  # fmt: skip
     for k in keys:
         if k in summary:
             v = summary[k]
             shown = f"{v:.4g}" if isinstance(v, float) else v
             typer.echo(f"  {k:<24} {shown}")
+    if summary.get("delta_phi_warning"):
+        typer.echo(f"warning: {summary['delta_phi_warning']}")
     if json_path:
         typer.echo(f"summary written to {json_path}")
 

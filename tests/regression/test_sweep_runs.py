@@ -63,8 +63,12 @@ def test_two_cases_two_workers(local_sweep):
         # the analysis summary of each case: PGV = A ω of its own shaking
         pgv = float(r["shaking.0.amplitude"]) * 2 * math.pi * 3.8
         assert float(r["pgv"]) == pytest.approx(pgv, rel=1e-3)
-        assert r["liquefied"] in ("true", "false")
-        assert float(r["u_terminal"]) > 0
+        # 0.15 s of shaking is shorter than one 0.4 s analysis window: no front can be
+        # fitted, so neither case can be classified liquefied
+        assert r["liquefied"] == "false"
+        assert r["front_velocity"] == ""
+        with xr.open_dataset(runs / r["result"]) as ds:
+            assert float(r["u_terminal"]) == pytest.approx(ds.attrs["u_terminal"], rel=1e-12)
 
 
 def test_resume_rewrites_nothing(local_sweep):

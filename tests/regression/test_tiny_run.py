@@ -59,22 +59,31 @@ def test_plausible_physics(tiny_result):
     assert float(ds.time[-1]) == pytest.approx(0.5, abs=ds.attrs["dt"])
 
 
-def test_packing_is_cached_and_reused(tmp_path):
+def test_packing_is_cached_and_reused(tmp_path, monkeypatch):
+    """The first run prepares the packing and writes it to the cache; the second finds it
+    there and prepares nothing: the cache holds the same one file, untouched (same
+    modification time), and both results name it."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("LIQSIM_CACHE", str(cache))
     cfg = tmp_path / "tiny.yaml"
     cfg.write_text(yaml.safe_dump(tiny_spec_dict()))
     runner = CliRunner()
-    outs = []
+    outs, files = [], []
     for k, flags in enumerate((["--quiet"], [])):
         out = tmp_path / f"r{k}.nc"
         res = runner.invoke(app, ["run", str(cfg), "-o", str(out), *flags])
         assert res.exit_code == 0, res.output
         outs.append(xr.open_dataset(out))
+        files.append({p: p.stat().st_mtime_ns for p in cache.rglob("*.h5")})
     # --quiet prints only the path; without it the run ends with what happened
     lines = res.stdout.splitlines()
     assert lines[0] == str(out) and lines[1:] == [f"  {x}" for x in run_report(out)]
     assert lines[1].startswith("  simulated 0.50 s in ")
     assert lines[-1] == f"  figures: liqsim analyze {out} --plots plots"
-    assert outs[0].attrs["packing"] == outs[1].attrs["packing"]
+    assert len(files[0]) == 1, files[0]  # the first run prepared and cached one packing
+    assert files[1] == files[0]  # the second wrote nothing: no new file, same mtime
+    (packing,) = files[0]
+    assert outs[0].attrs["packing"] == outs[1].attrs["packing"] == str(packing)
     # same spec, same seed, same packing: identical fields
     np.testing.assert_array_equal(outs[0].u_sx.values, outs[1].u_sx.values)
 

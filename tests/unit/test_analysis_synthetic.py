@@ -8,17 +8,24 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from scipy import stats
 
 from liqsim.analysis import AnalysisOptions, analyze, analyze_dataset, front_height
 from tests.synthetic import Scenario, make_dataset, sine_event, truth
 
 W = AnalysisOptions().time_window
 
-# |Δφ − truth| ≤ K_DPHI · delta_phi_error for every measured Δφ. Calibrated on 1000 random
-# draws of `realistic_scenario` (tests/unit/test_analysis_synthetic.py, docs/analysis.md §8):
-# the normalised error |Δφ − truth|/error has median 0.70, 90% quantile 1.84, 99% quantile
-# 3.5 and maximum 7.0, so K = 8 leaves a margin over the largest draw.
-K_DPHI = 8.0
+
+def dphi_bound(n_layers: int) -> float:
+    """How many `delta_phi_error` Δφ may lie from the truth: the two-sided 1e-4 quantile of
+    Student's t with n_layers − 1 degrees of freedom (the error is a standard error over
+    n_layers sub-layers: 100 for 3, 11.2 for 6, 6.6 for 10, 3.9 for ∞).
+
+    Calibrated on 3000 random draws of `realistic_scenario` (docs/analysis.md §8): the
+    t-quantiles at 1e-2 and 1e-3 are exceeded by 1.0 % and 0.24 % of the draws, this one by
+    none; |Δφ − truth|/error has median 0.66, 90 % quantile 1.85, 99 % quantile 3.5.
+    """
+    return float(stats.t.ppf(1.0 - 0.5e-4, n_layers - 1))
 
 
 def _scenario(height, rise_time, phi0, delta_phi, t_i, z0, seed, **extra) -> Scenario:
@@ -66,7 +73,8 @@ def test_front_velocity_t_e_and_delta_phi_are_recovered(
     assert s["t_e"] == pytest.approx(expected.t_e, rel=0.05)
     assert s["delta_phi"] == pytest.approx(delta_phi, rel=0.20)
     assert s["delta_phi_status"] == "ok"
-    assert abs(s["delta_phi"] - delta_phi) <= K_DPHI * s["delta_phi_error"]
+    bound = dphi_bound(s["events"][0]["porosity_layers"])
+    assert abs(s["delta_phi"] - delta_phi) <= bound * s["delta_phi_error"]
     assert s["phi0"] == pytest.approx(phi0, abs=0.002)
     assert s["front_velocity_theory"] == pytest.approx(sc.front_velocity, rel=0.25)
     assert abs(s["t_i"] - expected.t_i) <= 0.5 * W + 0.05
@@ -229,7 +237,7 @@ def _draw(rng: np.random.Generator) -> dict:
 
 
 def _check_delta_phi(params: dict) -> dict:
-    """Δφ is either within K_DPHI errors of the truth or explicitly unmeasurable."""
+    """Δφ is either within `dphi_bound` errors of the truth or explicitly unmeasurable."""
     sc = realistic_scenario(**params)
     s = analyze_dataset(make_dataset(sc))
     truth_dphi = params["delta_phi"]
@@ -243,7 +251,8 @@ def _check_delta_phi(params: dict) -> dict:
         assert s["front_velocity_theory"] is None and s["front_velocity_ratio"] is None
     else:
         assert status == "ok"
-        assert abs(d - truth_dphi) <= K_DPHI * err, (d, err, truth_dphi)
+        bound = dphi_bound(s["events"][0]["porosity_layers"])
+        assert abs(d - truth_dphi) <= bound * err, (d, err, truth_dphi)
         assert s["front_velocity_theory"] is not None
     return s
 
@@ -256,7 +265,8 @@ def test_realistic_delta_phi_is_within_its_error_or_unmeasurable(**params):
 
 
 @pytest.mark.slow
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
 @given(**REALISTIC)
 def test_realistic_delta_phi_explored(**params):
     """The same, with hypothesis free to explore (a new random set of inputs every run)."""

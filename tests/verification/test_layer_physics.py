@@ -38,18 +38,23 @@ def test_static_contact_stress_follows_sigma0(tmp_path):
     np.testing.assert_allclose(measured, expected, rtol=0.10)
 
 
-# Below the compaction threshold. The papers' hpp threshold is Γc ≈ μ_a (ρs − ρf)/ρs ≈ 0.155;
-# in these small soft-contact packings (pre-shaken dry at Γ = 0.12) compaction sets in
-# between Γ = 0.06 and 0.1 (Γ = 0.08: 0 to 0.17%, Γ = 0.1: 0 to 0.6% over seeds 1-3; see
-# docs/verification.md), so the rigid case is tested at Γ = 0.06, the low end of scene A.
-GAMMA_BELOW = 0.06
-GAMMA_ABOVE = 0.25
+# The papers' threshold (docs/physics.md §5 A, scene A): the layer stays rigid - relative
+# compaction Δ⟨φ⟩/φ0 below 1 % and no shear across it - at Γ ≤ 0.10, and compacts at
+# Γ ≥ 0.20. The tests bracket it there, on a 20 cm wide column (measured over 3 s, seeds 1
+# and 2: Δ⟨φ⟩/φ0 = 0.87 % and 0.02 %, shear ratio 0.022 and 0.001 at Γ = 0.10; 4.1 % and
+# 0.26 at Γ = 0.20). The rigid side holds with little margin: these soft-contact packings
+# (pre-shaken dry at Γ = 0.12, φ0 ≈ 0.45, looser than the papers' 0.434) start to compact
+# between Γ = 0.06 and 0.1 (docs/verification.md).
+GAMMA_RIGID = 0.10
+GAMMA_COMPACTS = 0.20
+RIGID_COMPACTION = 0.01  # Δ⟨φ⟩/φ0, the papers' "no compaction" bound
+WIDTH = 0.2
 
 
 def _shake(path, gamma, seed):
     spec = build_spec(tiny_spec_dict(
         seed=seed,
-        layer={"width": 0.1, "height": 0.06, "preparation": {"gamma": 0.12}},
+        layer={"width": WIDTH, "height": 0.06, "preparation": {"gamma": 0.12}},
         shaking=[{"waveform": "one_minus_cos", "amplitude": A, "frequency": _freq(gamma),
                   "duration": 3.0}],
         output={"path": str(path), "interval": 0.005},
@@ -59,14 +64,16 @@ def _shake(path, gamma, seed):
 
 @pytest.fixture(scope="module")
 def shaken(tmp_path_factory):
-    """hpp runs of a narrow column: Γ below threshold for three seeds, Γ = 0.25 for one."""
+    """hpp runs of a 20 cm x 6 cm column: Γ = 0.10 for two seeds, Γ = 0.20 for one."""
     d = tmp_path_factory.mktemp("shake")
-    below = [_shake(d / f"below{seed}.nc", GAMMA_BELOW, seed) for seed in (1, 2, 3)]
-    return {"below": below, "above": _shake(d / "above.nc", GAMMA_ABOVE, 1)}
+    rigid = [_shake(d / f"rigid{seed}.nc", GAMMA_RIGID, seed) for seed in (1, 2)]
+    return {"rigid": rigid, "compacts": _shake(d / "compacts.nc", GAMMA_COMPACTS, 1)}
 
 
 def _compaction(ds) -> float:
-    return float(ds.settlement[-1] / ds.attrs["layer_height"])
+    """Relative compaction Δ⟨φ⟩/φ0 over the run, from the layer's mean porosity."""
+    phi = ds.mean_porosity.values
+    return float((phi[0] - phi[-1]) / phi[0])
 
 
 def _shear_ratio(ds) -> float:
@@ -78,16 +85,18 @@ def _shear_ratio(ds) -> float:
     return float(np.sqrt((du**2).mean()) / (A * 2 * math.pi * freq))
 
 
-def test_below_threshold_layer_moves_rigidly(shaken):
-    for ds in shaken["below"]:
-        print(f"Γ={GAMMA_BELOW}: compaction {_compaction(ds):.2e}, "
+def test_layer_is_rigid_at_the_papers_threshold(shaken):
+    for ds in shaken["rigid"]:
+        print(f"Γ={GAMMA_RIGID}: compaction {_compaction(ds):.2e}, "
               f"shear ratio {_shear_ratio(ds):.3f}")  # fmt: skip
-        assert abs(_compaction(ds)) < 1e-3
-        assert _shear_ratio(ds) < 0.05
+    assert all(abs(_compaction(ds)) < RIGID_COMPACTION for ds in shaken["rigid"])
+    assert all(_shear_ratio(ds) < 0.05 for ds in shaken["rigid"])
 
 
-def test_above_threshold_layer_shears_and_compacts(shaken):
-    ds = shaken["above"]
-    print(f"Γ={GAMMA_ABOVE}: compaction {_compaction(ds):.2e}, shear ratio {_shear_ratio(ds):.3f}")
-    assert _compaction(ds) > 3e-3
-    assert _shear_ratio(ds) > 2 * max(_shear_ratio(b) for b in shaken["below"])
+def test_layer_shears_and_compacts_above_the_threshold(shaken):
+    ds = shaken["compacts"]
+    print(f"Γ={GAMMA_COMPACTS}: compaction {_compaction(ds):.2e}, "
+          f"shear ratio {_shear_ratio(ds):.3f}")  # fmt: skip
+    assert _compaction(ds) > RIGID_COMPACTION  # the papers' criterion
+    assert _compaction(ds) > 0.02  # half the 4.1 % measured: a regression bound near it
+    assert _shear_ratio(ds) > 2 * max(_shear_ratio(b) for b in shaken["rigid"])
