@@ -156,14 +156,16 @@ def porosity_jump(
     t_stop: float,
     options: AnalysisOptions | None = None,
     settling: np.ndarray | None = None,
+    front: np.ndarray | None = None,
 ) -> PorosityJump:
     """φ0, φc and Δφ per swept sub-layer: its porosity before the front, and at rest after.
 
-    The swept sub-layers are those whose centre lies between the fitted front's start z0 and
-    its end z_front_end, and 1.5 sub-layers below the lowest surface. For each, φ0 is its
-    porosity at the event start `t_start`, before the front reaches it: the value at
-    `t_start` of a straight line through the samples of the first time window (compaction
-    may already be under way). φc is its mean porosity over the last time window of the
+    The swept sub-layers are those whose centre lies between the fitted front's start z0
+    (or, with `front`, the lowest height the front reached in the event before t_f, less
+    half a sub-layer) and its end z_front_end, and 1.5 sub-layers below the lowest surface.
+    For each, φ0 is its porosity at the event start `t_start`, before the front reaches it:
+    the value at `t_start` of a straight line through the samples of the first time window
+    (compaction may already be under way). φc is its mean porosity over the last time window of the
     event's span (up to `t_stop`, the next event or the end of the record), when the
     sub-layer is at rest: the front passed it at least one window earlier and, if
     `settling` is given, its smoothed normalised settling velocity over that window is below
@@ -188,6 +190,9 @@ def porosity_jump(
     options : AnalysisOptions, optional
     settling : ndarray, shape (nt, nz), optional
         Smoothed normalised settling velocity (`smoothed_settling`), for the rest check.
+    front : ndarray, shape (nt,), optional
+        Front trajectory (`front_trajectory`): the band starts at the lowest height it
+        reached in the event before t_f, where the front was born, rather than at z0.
 
     Returns
     -------
@@ -201,7 +206,12 @@ def porosity_jump(
     dz = float(np.median(np.diff(z))) if z.size > 1 else 0.0
     span = (time >= t_start) & (time <= t_stop)
     top = float(np.nanmin(surface[span])) if span.any() else math.nan
-    band = (z >= fit.z_start) & (z <= fit.z_end) & (z <= top - 1.5 * dz)
+    bottom = fit.z_start
+    if front is not None:
+        seen = span & (time <= fit.t_f) & np.isfinite(front)
+        if seen.any():  # the front is born below where its steady rise starts
+            bottom = min(bottom, float(np.min(front[seen])) - 0.5 * dz)
+    band = (z >= bottom) & (z <= fit.z_end) & (z <= top - 1.5 * dz)
     crossing = fit.crossing_time(z)
     first = span & (time <= t_start + w)
     last = span & (time >= t_stop - w)

@@ -121,6 +121,7 @@ def _analyze_event(
         t_stop,
         opt,
         settling=analysis.settling,
+        front=analysis.front_height,
     )
     phi0 = jump.phi0
     if phi0 is None:
