@@ -22,8 +22,8 @@ def dphi_bound(n_layers: int) -> float:
     n_layers sub-layers: 100 for 3, 11.2 for 6, 6.6 for 10, 3.9 for ∞).
 
     Calibrated on 3000 random draws of `realistic_scenario` (docs/analysis.md §8): the
-    t-quantiles at 1e-2 and 1e-3 are exceeded by 1.0 % and 0.24 % of the draws, this one by
-    none; |Δφ − truth|/error has median 0.66, 90 % quantile 1.85, 99 % quantile 3.5.
+    t-quantiles at 1e-2 and 1e-3 are exceeded by 1.0 % and 0.20 % of the draws, this one by
+    none; |Δφ − truth|/error has median 0.67, 90 % quantile 1.91, 99 % quantile 3.7.
     """
     return float(stats.t.ppf(1.0 - 0.5e-4, n_layers - 1))
 
