@@ -120,7 +120,8 @@ def settlement_break(
     )
 
 
-# Δφ_balance and Δφ may differ by this fraction before `analyze` flags them (issue: scene A)
+# Δφ and Δφ_balance may differ by this fraction before `analyze` flags them (the scene A
+# validity target: Δφ within 25 % of mass balance)
 BALANCE_TOLERANCE = 0.25
 
 
@@ -129,8 +130,8 @@ class PorosityJump:
     """Porosity of the sub-layers the front swept: initial (φ0) and final at rest (φc).
 
     `status` is `ok` when Δφ was measured with an error below its value, `unmeasurable`
-    when its error reaches its value (or fewer than three sub-layers qualify, too few for
-    an error), and `no_front` without a front or without a swept sub-layer.
+    when its error reaches its value, fewer than three sub-layers qualify (too few for an
+    error) or none does, and `no_front` without a front.
     """
 
     phi0: float | None
@@ -165,9 +166,9 @@ def porosity_jump(
     half a sub-layer) and its end z_front_end, and 1.5 sub-layers below the lowest surface.
     For each, φ0 is its porosity at the event start `t_start`, before the front reaches it:
     the value at `t_start` of a straight line through the samples of the first time window
-    (compaction may already be under way). φc is its mean porosity over the last time window of the
-    event's span (up to `t_stop`, the next event or the end of the record), when the
-    sub-layer is at rest: the front passed it at least one window earlier and, if
+    (compaction may already be under way). φc is its mean porosity over the last time
+    window of the event's span (up to `t_stop`, the next event or the end of the record),
+    when the sub-layer is at rest: the front passed it at least one window earlier and, if
     `settling` is given, its smoothed normalised settling velocity over that window is below
     half the front threshold. A sub-layer the front reaches within the first window has no
     "before" and is left out. Initial against final counts the compaction that happens ahead
@@ -220,14 +221,15 @@ def porosity_jump(
         with np.errstate(invalid="ignore"):
             moving = np.nanmean(settling[last], axis=0)
         band &= ~(moving >= 0.5 * options.threshold)
+    nothing = PorosityJump(None, None, None, None, 0, "unmeasurable")
     if not band.any() or first.sum() < 1 or last.sum() < 1:
-        return none
+        return nothing
     with np.errstate(invalid="ignore"):
         phi_before = _value_at_start(time[first] - t_start, porosity[first][:, band])
         phi_after = np.nanmean(porosity[last][:, band], axis=0)
     use = np.isfinite(phi_before) & np.isfinite(phi_after)
     if not use.any():
-        return none
+        return nothing
     diff = (phi_before - phi_after)[use]
     k = int(use.sum())
     delta = float(diff.mean())
