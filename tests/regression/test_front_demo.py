@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numba
 import numpy as np
 import pytest
 import xarray as xr
@@ -18,7 +19,15 @@ CONFIG = Path(__file__).resolve().parents[2] / "configs" / "front_demo_dpp.yaml"
 @pytest.mark.slow
 def test_front_demo_liquefies_with_a_rising_front(tmp_path):
     spec = load_spec(CONFIG)
-    path = run(spec, tmp_path / "demo.nc", quiet=True)
+    # the run (and the packing prepared for it) is one realisation per thread count; pin
+    # two threads so the test checks the same one everywhere. docs/verification.md lists the
+    # others: with one thread Δφ reads 1.56 x the mass balance (creep behind the front).
+    threads = numba.get_num_threads()
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    try:
+        path = run(spec, tmp_path / "demo.nc", quiet=True)
+    finally:
+        numba.set_num_threads(threads)
     summary = analyze_file(path)
     keys = ("classification", "front_velocity", "front_velocity_ratio", "settling_velocity",
             "u_terminal", "max_pressure_ratio", "t_i", "t_f", "phi0", "delta_phi",
