@@ -68,7 +68,7 @@ def test_analyze_file_writes_json_group_and_figures(result_file, tmp_path):
         data = (plots / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
     assert sorted(Path(p).name for p in summary["figures"]) == sorted(FIGURES)
-    # last: the contract checker may be missing (skip), which must not drop the checks above
+    # the analysed file still satisfies the result-file contract
     assert check_result(result_file) == "ok"
 
 
