@@ -13,6 +13,7 @@ from liqsim.errors import LiqsimError
 
 SP_COLUMN = "seismic_power"
 DPHI_COLUMN = "delta_phi"
+STATUS_COLUMN = "delta_phi_status"
 # a two-parameter fit needs a third point before its R² says anything
 MIN_ROWS = 3
 LAW = "delta_phi = prefactor * seismic_power**exponent (least squares on log delta_phi)"
@@ -148,7 +149,8 @@ def load_calibration(path: str | Path) -> DeltaPhiFit:
     """Read a sweep summary.csv and fit Δφ(Sp) (see `DeltaPhiFit`).
 
     Rows whose `seismic_power` or `delta_phi` is empty, not a number, not finite or not
-    positive (runs without a front) are skipped and counted.
+    positive (runs without a front), and rows whose `delta_phi_status` (where the file has
+    that column) is not ``ok``, are skipped and counted.
 
     Parameters
     ----------
@@ -182,7 +184,14 @@ def load_calibration(path: str | Path) -> DeltaPhiFit:
                     f"found {', '.join(header) if header else 'no header'}. The file must be "
                     "a sweep summary.csv with `seismic_power` and `delta_phi` columns."
                 )
-            rows = [(_number(r.get(SP_COLUMN)), _number(r.get(DPHI_COLUMN))) for r in reader]
+            # a row whose Δφ the analysis called unmeasurable (or found no front for) is
+            # not a measurement, whatever number its delta_phi cell holds
+            rows = [
+                (_number(r.get(SP_COLUMN)), _number(r.get(DPHI_COLUMN)))
+                if r.get(STATUS_COLUMN) in (None, "", "ok")
+                else (math.nan, math.nan)
+                for r in reader
+            ]
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise LiqsimError(f"`front.calibration`: could not read `{path}`: {exc}.") from None
     data = np.array(rows, dtype=float).reshape(-1, 2)

@@ -43,6 +43,22 @@ def test_recovers_generating_power_law(tmp_path):
     assert attrs["calibration_r2"] == fit.r2 and "calibration_law" in attrs
 
 
+def test_rows_the_analysis_called_unmeasurable_are_skipped(tmp_path):
+    """A Δφ cell with a non-ok `delta_phi_status` is not a measurement: the fit ignores it.
+
+    The unmeasurable rows carry wild values (10x the law); were they fitted, the prefactor
+    would move far outside 1e-9 of the exact law's.
+    """
+    sp = np.array([1.0, 2.0, 4.0, 8.0])
+    rows = [[f"s{i}", a, 0.002 * a**0.4, "ok"] for i, a in enumerate(sp)]
+    rows += [["u1", 3.0, 0.02 * 3.0**0.4, "unmeasurable"], ["u2", 6.0, 0.05, "no_front"]]
+    header = ("case", "seismic_power", "delta_phi", "delta_phi_status")
+    fit = load_calibration(write_summary(tmp_path / "summary.csv", rows, header))
+    assert fit.n_rows == 4 and fit.n_skipped == 2
+    assert fit.prefactor == pytest.approx(0.002, rel=1e-9)
+    assert fit.exponent == pytest.approx(0.4, rel=1e-9)
+
+
 def test_exact_law_is_exact():
     sp = np.array([1.39, 3.92, 11.1])
     fit = fit_delta_phi(sp, 0.003 * sp**0.5)
