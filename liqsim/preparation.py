@@ -1,7 +1,10 @@
 """Packing preparation: place grains, sediment them dry, shake, relax; cache as HDF5.
 
 The orchestration sits above the model (it runs `Model` dry); the pure pieces it uses
-(placement, trimming, the wall) are in liqsim.grains and take plain numbers.
+(placement, trimming, the wall, the packing statistics) are in liqsim.grains and take plain
+numbers. The grains sediment with the deposition contact law
+(`layer.preparation.deposition_friction` and `deposition_kn`), which sets the packing's
+density; the run's contact law is restored before the shaking (docs/packing.md).
 """
 
 from __future__ import annotations
@@ -16,9 +19,16 @@ from pathlib import Path
 
 import numpy as np
 
-from liqsim.config.derived import GRAVITY, estimated_grains, grain_sizes, mean_grain_mass
+from liqsim.config.derived import (
+    GRAVITY,
+    contact_stiffness,
+    estimated_grains,
+    grain_sizes,
+    mean_grain_mass,
+)
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
+from liqsim.grains.deposition import PROTOCOL_VERSION, packing_statistics
 from liqsim.grains.placement import initial_placement, trim_to_height
 from liqsim.grains.state import GrainState
 from liqsim.grains.wall import make_wall
@@ -43,6 +53,7 @@ def packing_key(spec: RunSpec) -> str:
         "contact": spec.contact.model_dump(mode="json"),
         "time": spec.time.model_dump(mode="json"),
         "seed": spec.seed,
+        "protocol": PROTOCOL_VERSION,
     }
     blob = json.dumps(parts, sort_keys=True).encode()
     return hashlib.sha256(blob).hexdigest()[:16]
@@ -103,13 +114,15 @@ def prepare_packing(
     v0 = 0.05 * math.sqrt(GRAVITY * spec.grains.diameter.mean)
     state.vx[:n] = rng.normal(0.0, v0, n)
     state.vz[:n] = rng.normal(0.0, v0, n)
-    model = Model(spec, state, mode="dry", water_level=0.0)
+    deposition = deposition_spec(spec)
+    model = Model(deposition, state, mode="dry", water_level=0.0)
     prep = spec.layer.preparation
     tol = kinetic_energy_tolerance(spec, n)
     top = float(z.max())
     fall = math.sqrt(2.0 * top / GRAVITY)
     say(f"sedimenting {n} grains (dt = {model.dt:.3g} s)")
     t_sed = settle(model, tol, prep.settle_time or fall, max(prep.max_settle_time, fall))
+    steps_before = model.steps_done
     state = trim_to_height(state, spec.layer.height)
     n = state.n_mobile
     if n == 0:
@@ -117,10 +130,17 @@ def prepare_packing(
             f"Invalid value for `layer.height`: {spec.layer.height} m holds no grain above the "
             "wall; it must exceed the largest grain diameter."
         )
-    model = Model(spec, state, mode="dry", water_level=0.0)
+    model = Model(deposition, state, mode="dry", water_level=0.0)
     tol = kinetic_energy_tolerance(spec, n)
     settle(model, tol, 0.0, prep.max_settle_time)
+    steps_before += model.steps_done
+    # the run's contact law from here on: the layer rebounds from the softer overlaps;
+    # tangential springs keep their force (elongation scaled by the stiffness ratio)
+    state.xi *= contact_stiffness(deposition)[1] / max(contact_stiffness(spec)[1], 1e-300)
+    model = Model(spec, state, mode="dry", water_level=0.0)
+    settle(model, tol, 0.0, prep.max_settle_time)
     t_shake = 0.0
+    gamma_max = 0.0
     if prep.gamma > 0 and prep.shake_time > 0:
         omega = 2 * math.pi * prep.frequency
         amplitude = prep.gamma * GRAVITY / omega**2
@@ -137,6 +157,7 @@ def prepare_packing(
             model.advance(k)
             done += k
         t_shake = prep.shake_time
+        gamma_max = amplitude * omega**2 / GRAVITY
     model.set_event(RestEvent(rest=1.0))
     say("relaxing")
     t_relax = settle(model, tol, prep.relax_time, max(prep.max_settle_time, prep.relax_time))
@@ -150,11 +171,30 @@ def prepare_packing(
         "sediment_time": t_sed,
         "shake_time": t_shake,
         "relax_time": t_relax,
-        "steps": model.steps_done,
+        "steps": steps_before + model.steps_done,
     }
     sample = model.sample(2.0 * spec.grains.diameter.mean, 1)
     info["porosity"] = float(sample["mean_porosity"])
+    info.update(
+        packing_statistics(
+            state.x, state.z, state.r, n, width, spec.grains.diameter.mean,
+            info["surface_height"], state.start, state.nbr, model._fn, gamma_max,
+        )
+    )  # fmt: skip
     return state, info
+
+
+def deposition_spec(spec: RunSpec) -> RunSpec:
+    """The spec with the deposition contact law: friction and (softer) stiffness of sedimentation.
+
+    k_n during deposition is min(`deposition_kn`, the run's k_n); `contact.softening` scales
+    k_t and γ with it (same restitution) and sets the larger time step.
+    """
+    prep = spec.layer.preparation
+    c = spec.contact
+    softening = min(c.softening, prep.deposition_kn / c.kn)
+    contact = c.model_copy(update={"friction": prep.deposition_friction, "softening": softening})
+    return spec.model_copy(update={"contact": contact})
 
 
 def kinetic_energy_tolerance(spec: RunSpec, n_grains: int) -> float:

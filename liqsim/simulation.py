@@ -122,9 +122,9 @@ class Simulation(CheckpointMixin):
         """
         spec = self.spec
         if initial is None:
-            state, _, self.packing_path = load_or_prepare(spec, self.say)
-        else:
-            state, self.packing_path = initial, packing_path
+            state, info, self.packing_path = load_or_prepare(spec, self.say)
+        else:  # a resume: the checkpoint's result attributes replace these
+            state, self.packing_path, info = initial, packing_path, {}
         # the packing as it was before the model moved it: a resume rebuilds from it
         self.initial_state = {
             k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in state.to_dict().items()
@@ -171,6 +171,8 @@ class Simulation(CheckpointMixin):
             "damping": self.model.gamma,
             "restitution": self.derived.restitution,
             "packing": str(self.packing_path),
+            # NaN for a packing file made before the preparation recorded it
+            "prep_gamma_max": float(info.get("prep_gamma_max", math.nan)),
             "threads": numba.get_num_threads(),
             "wall_seconds": 0.0,
         }

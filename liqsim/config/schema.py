@@ -104,7 +104,10 @@ class Grains(Section):
 
 
 class Preparation(Section):
-    """Packing preparation: dry sedimentation, shaking at `gamma` (Γ = Aω²/g), relaxation."""
+    """Packing preparation: dry sedimentation, shaking at `gamma` (Γ = Aω²/g), relaxation.
+
+    docs/packing.md says why the sedimentation runs at `deposition_friction`.
+    """
 
     shake_time: NonNegFloat = 0.53
     gamma: NonNegFloat = 0.042
@@ -115,6 +118,12 @@ class Preparation(Section):
     # every grain by one diameter)
     kinetic_energy_tol: PositiveFloat = 1e-5
     max_settle_time: PositiveFloat = 5.0  # s, a guard for sedimentation and relaxation
+    # sedimentation only (docs/packing.md): the contact friction while the grains settle
+    # (restored to `contact.friction` before the shaking) and the normal stiffness (N/m;
+    # never stiffer than the run's, k_t and γ scaled as by `contact.softening`); the layer
+    # is relaxed with the run's contact law before the shaking
+    deposition_friction: NonNegFloat = 0.1
+    deposition_kn: PositiveFloat = 1.0e6
 
 
 class Layer(Section):

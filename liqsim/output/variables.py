@@ -99,6 +99,7 @@ GLOBAL_ATTRIBUTES = (
     "layer_height",
     "dt",
     "n_grains",
+    "prep_gamma_max",
     "wall_seconds",
     "completed",
 )
