@@ -152,17 +152,22 @@ def prepare(
         f"{output}: {info['n_grains']} grains, porosity {info['porosity']:.4f}, "
         f"surface height {info['surface_height']:.4f} m"
     )
-    if "phi0_interior_mean" in info:
+    if "phi0_sublayers" not in info:
+        typer.echo("  (a packing from before preparation protocol 2: no interior statistics)")
+        return
+    if info["phi0_sublayers"]:
         typer.echo(
             f"  interior phi0 over {len(info['phi0_sublayers'])} sub-layers of 2 d_mean: "
             f"min {info['phi0_interior_min']:.4f}, mean {info['phi0_interior_mean']:.4f}, "
-            f"max {info['phi0_interior_max']:.4f}\n"
-            f"  coordination number {info['coordination']:.3f} contacts per grain "
-            f"(rattlers {info['rattler_fraction']:.1%})\n"
-            f"  largest Gamma during preparation {info['prep_gamma_max']:.4g}"
+            f"max {info['phi0_interior_max']:.4f}"
         )
     else:
-        typer.echo("  (a packing from before preparation protocol 2: no interior statistics)")
+        typer.echo("  interior phi0: none (the layer is too thin: 2 + 2 sub-layers left out)")
+    typer.echo(
+        f"  coordination number {info['coordination']:.3f} contacts per grain "
+        f"(rattlers {info['rattler_fraction']:.1%})\n"
+        f"  largest Gamma during preparation {info['prep_gamma_max']:.4g}"
+    )
 
 
 def _check_run_inputs(spec) -> None:

@@ -27,6 +27,9 @@ def write_packing(path: str | Path, state: GrainState, info: dict, spec=None) ->
             else:
                 g.attrs[name] = value
         f.attrs["info"] = json.dumps(info)
+        # the largest Γ the packing has seen (docs/packing.md), readable without the JSON
+        if "prep_gamma_max" in info:
+            f.attrs["prep_gamma_max"] = float(info["prep_gamma_max"])
         f.attrs["liqsim_version"] = __version__
         if spec is not None:
             f.attrs["spec"] = json.dumps(spec.model_dump(mode="json"))

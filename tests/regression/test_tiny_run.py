@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import h5py
 import numpy as np
 import pytest
 import xarray as xr
@@ -46,6 +47,8 @@ def test_plausible_physics(tiny_result):
     assert 0.38 < ds.attrs["phi0"] < 0.50
     assert ds.max_overlap.max() < 0.01
     assert ds.attrs["n_grains"] > 20
+    # the packing was shaken at the default preparation Γ = 0.042 and nothing stronger
+    assert ds.attrs["prep_gamma_max"] == pytest.approx(0.042, rel=1e-12)
     # hpp: pressure variables present and zero
     assert float(np.abs(ds.pressure).max()) == 0.0
     assert float(np.abs(ds.pressure_gradient).max()) == 0.0
@@ -95,6 +98,10 @@ def test_prepare_command_writes_packing(tmp_path):
     res = CliRunner().invoke(app, ["prepare", str(cfg), "-o", str(pk)])
     assert res.exit_code == 0, res.output
     assert pk.is_file() and "porosity" in res.output
+    assert "coordination number" in res.output
+    assert "largest Gamma during preparation 0.042" in res.output
+    with h5py.File(pk) as f:
+        assert f.attrs["prep_gamma_max"] == pytest.approx(0.042, rel=1e-12)
     # a run from the explicit packing
     out = tmp_path / "from_pack.nc"
     res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(out), "--quiet",

@@ -1,0 +1,43 @@
+"""The preparation reaches the papers' packing: interior φ0 = 0.434 ± 0.003 (docs/packing.md).
+
+The papers (Ben-Zeev et al. 2020, 2022) start from φ0 = 0.434. The band is the issue's
+±0.003; docs/packing.md has the measured seed spread, which is inside it at 0.2 m width.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from liqsim.config import load_spec
+from liqsim.grains.packing import prepare_packing
+
+PHI0_PAPERS = 0.434
+BAND = 0.003
+SCENE_A = Path(__file__).resolve().parents[2] / "configs" / "scene_a_hpp_g010.yaml"
+
+
+def narrow_scene_a(*extra: str):
+    """Scene A's grains, contact law and preparation on a 0.2 m wide layer."""
+    return load_spec(SCENE_A, ["layer.width=0.2", *extra])
+
+
+def test_narrow_scene_a_soft_reaches_the_papers_porosity():
+    # the whole protocol at the deposition stiffness (k_n = 1e6 N/m): ~30 s on an idle core
+    spec = narrow_scene_a("contact.softening=0.01")
+    _, info = prepare_packing(spec)
+    assert len(info["phi0_sublayers"]) == 10  # 0.28 m: 14 sub-layers less two and two
+    assert abs(info["phi0_interior_mean"] - PHI0_PAPERS) <= BAND, info["phi0_sublayers"]
+    # the papers: ~2,400 grains in 0.8 m × 0.28 m, i.e. ~600 in 0.2 m
+    assert 540 <= info["n_grains"] <= 660  # within 10%
+    assert info["prep_gamma_max"] == pytest.approx(0.042)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2])
+def test_narrow_scene_a_full_stiffness_reaches_the_papers_porosity(seed):
+    # the shipped protocol: shaking and relaxation at k_n = 1e8 N/m (minutes per seed)
+    spec = narrow_scene_a(f"seed={seed}")
+    _, info = prepare_packing(spec)
+    assert abs(info["phi0_interior_mean"] - PHI0_PAPERS) <= BAND, info["phi0_sublayers"]
