@@ -9,7 +9,10 @@ seed: 1
 layer:
   width: 0.2
   height: 0.3
-  preparation: {shake_time: 0.53, gamma: 0.12, frequency: 12.0, relax_time: 0.13}
+  # sedimented at the run's friction: a looser packing than the papers' phi0 = 0.434, which
+  # compacts within the demo's seconds (docs/packing.md)
+  preparation: {shake_time: 0.53, gamma: 0.12, frequency: 12.0, relax_time: 0.13,
+                deposition_friction: 0.5}
 contact: {kn: 1.0e5, kt: 2.64e5, restitution: 0.5, friction: 0.5}
 fluid: {mode: dpp, permeability: 6.1e-11}
 shaking:

@@ -133,12 +133,13 @@ def prepare_packing(
     model = Model(deposition, state, mode="dry", water_level=0.0)
     tol = kinetic_energy_tolerance(spec, n)
     settle(model, tol, 0.0, prep.max_settle_time)
-    steps_before += model.steps_done
-    # the run's contact law from here on: the layer rebounds from the softer overlaps;
-    # tangential springs keep their force (elongation scaled by the stiffness ratio)
-    state.xi *= contact_stiffness(deposition)[1] / max(contact_stiffness(spec)[1], 1e-300)
-    model = Model(spec, state, mode="dry", water_level=0.0)
-    settle(model, tol, 0.0, prep.max_settle_time)
+    if deposition.contact != spec.contact:
+        steps_before += model.steps_done
+        # the run's contact law from here on: the layer rebounds from the softer overlaps;
+        # tangential springs keep their force (elongation scaled by the stiffness ratio)
+        state.xi *= contact_stiffness(deposition)[1] / max(contact_stiffness(spec)[1], 1e-300)
+        model = Model(spec, state, mode="dry", water_level=0.0)
+        settle(model, tol, 0.0, prep.max_settle_time)
     t_shake = 0.0
     gamma_max = 0.0
     if prep.gamma > 0 and prep.shake_time > 0:

@@ -20,7 +20,12 @@ def _packing_cache(tmp_path_factory):
 
 
 def tiny_spec_dict(**overrides) -> dict:
-    """The issue's tiny scene: 10 cm wide, 6 cm high, soft contacts (k_n = 1e5 N/m)."""
+    """The issue's tiny scene: 10 cm wide, 6 cm high, soft contacts (k_n = 1e5 N/m).
+
+    Unless an override says otherwise, the grains sediment at the run's friction
+    (`deposition_friction: 0.5`): the loose packing the physics tests were written for,
+    which compacts within their few seconds of shaking (docs/packing.md).
+    """
     spec = {
         "name": "tiny",
         "layer": {"width": 0.1, "height": 0.06},
@@ -33,4 +38,6 @@ def tiny_spec_dict(**overrides) -> dict:
     }
     for key, value in overrides.items():
         spec[key] = value
+    prep = {"deposition_friction": 0.5, **spec["layer"].get("preparation", {})}
+    spec["layer"] = {**spec["layer"], "preparation": prep}
     return spec

@@ -38,10 +38,14 @@ def pair_contacts(x, z, r, n_mobile, width):
     return touch[:n_mobile].sum(axis=1)
 
 
+# the shipped deposition friction (the tiny specs default to the run's, 0.5)
+LAYER = {"width": 0.1, "height": 0.12, "preparation": {"deposition_friction": 0.1}}
+
+
 @pytest.fixture(scope="module")
 def prepared():
     """A 0.1 m × 0.12 m soft layer (interior of two sub-layers), prepared twice."""
-    spec = build_spec(tiny_spec_dict(layer={"width": 0.1, "height": 0.12}, fluid={"mode": "dry"}))
+    spec = build_spec(tiny_spec_dict(layer=LAYER, fluid={"mode": "dry"}))
     return spec, prepare_packing(spec), prepare_packing(spec)
 
 
@@ -50,9 +54,7 @@ def test_preparation_is_deterministic_for_a_seed(prepared):
     for name in ("x", "z", "vx", "vz", "w", "r", "wall_x0"):
         np.testing.assert_array_equal(getattr(s1, name), getattr(s2, name))
     assert info1["phi0_sublayers"] == info2["phi0_sublayers"]
-    other = build_spec(
-        tiny_spec_dict(layer={"width": 0.1, "height": 0.12}, fluid={"mode": "dry"}, seed=2)
-    )
+    other = build_spec(tiny_spec_dict(layer=LAYER, fluid={"mode": "dry"}, seed=2))
     s3, _ = prepare_packing(other)
     assert s3.x.shape != s1.x.shape or not np.array_equal(s3.x, s1.x)
 
