@@ -15,8 +15,8 @@ from liqsim.grains.deposition import (
     interior_porosity,
     packing_statistics,
 )
-from liqsim.grains.packing import deposition_spec, packing_key, prepare_packing
 from liqsim.model import Model
+from liqsim.preparation import deposition_spec, packing_key, prepare_packing
 
 
 def slab_volume_numpy(zc, r, z1, z2):
@@ -121,7 +121,7 @@ def test_interior_leaves_out_wall_and_surface_sublayers():
 
 
 def test_packing_key_names_the_protocol(monkeypatch):
-    import liqsim.grains.packing as packing
+    import liqsim.preparation as packing
 
     spec = build_spec(tiny_spec_dict())
     key = packing_key(spec)

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from liqsim.config import load_spec
-from liqsim.grains.packing import prepare_packing
+from liqsim.preparation import prepare_packing
 
 PHI0_PAPERS = 0.434
 BAND = 0.003
