@@ -6,8 +6,9 @@
 #   liqsim run configs/scene_a_dpp_g010.yaml --set shaking.0.amplitude=4.31e-3 \
 #     --set shaking.0.frequency=2.401      (or the case dpp_g010_large of sweep_scene_a.yaml)
 # Cost (`liqsim validate`): ~2,330 grains, dt = 2.66e-7 s, 3.76e7 steps = 8.8e10 grain-steps:
-# ~63 min on this machine (3e7 grain-steps/s, dpp ~1.3x hpp), plus ~8 min once for the
-# packing (sediment, 0.53 s at Gamma = 0.042, relax; cached, shared by all scene_a_*).
+# ~63 min on this machine (3e7 grain-steps/s, dpp ~1.3x hpp), plus ~4 min once for the
+# packing (docs/packing.md: sediment at friction 0.1, 0.53 s at Gamma = 0.042, relax;
+# interior phi0 = 0.432 for seed 1; cached, shared by all scene_a_*).
 name: scene-a-dpp-g010
 seed: 1
 model: dem

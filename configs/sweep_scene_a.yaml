@@ -5,7 +5,7 @@
 # initial compaction rate depends on kappa0, not on A, f or Gamma (compare *_small with
 # *_large).
 # Cost: 4 x ~49 min (hpp) + 4 x ~63 min (dpp) = ~7.5 h on this machine (cases share the
-# cores); one packing for all eight (~8 min, cached).
+# cores); one packing for all eight (~4 min, cached).
 #   liqsim sweep configs/sweep_scene_a.yaml --workers 2 [--resume]
 base: scene_a_dpp_g025.yaml
 out_dir: ../runs/scene_a

@@ -5,7 +5,7 @@
 # 0.19-27 J m^-3 s^-1; summary.csv is the calibration input of the front model
 # (`front.calibration: ../runs/scene_b/summary.csv`, liqsim/front/calibration.py).
 # Cost: 20 x ~5.4 h = ~108 h on this machine (cases share the cores: `--workers` only
-# helps on more cores or with `--scheduler`); the packing is prepared once (~35 min).
+# helps on more cores or with `--scheduler`); the packing is prepared once (~15 min).
 #   liqsim sweep configs/sweep_scene_b.yaml --workers 2 [--resume]
 base: scene_b.yaml
 out_dir: ../runs/scene_b
