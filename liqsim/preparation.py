@@ -98,7 +98,9 @@ def prepare_packing(
         Grains at rest on the wall; the wall displacement is folded into its grain positions
         so that a run starts from X = 0.
     info : dict
-        ``porosity``, ``surface_height``, ``n_grains``, ``kinetic_energy``, timings (s).
+        ``porosity``, ``surface_height``, ``n_grains``, ``kinetic_energy``, timings (s),
+        ``steps`` (all phases), and the keys of `liqsim.grains.deposition.packing_statistics`
+        (interior φ0 per sub-layer, coordination, ``prep_gamma_max``, ``protocol_version``).
     """
     say = progress or (lambda msg: None)
     rng = np.random.default_rng(spec.seed)
