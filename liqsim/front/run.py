@@ -421,6 +421,7 @@ class FrontRun:
             "dt": spec.output.interval,
             "dt_meaning": "output interval (s); the front model is closed-form, no time step",
             "n_grains": 0,
+            "prep_gamma_max": math.nan,  # no packing, so no preparation
             "wall_seconds": 0.0,
             "z0": fr.z0,
             "t_i": fr.t_i,
