@@ -8,7 +8,7 @@
 # Cost (`liqsim validate`): ~2,330 grains, dt = 2.66e-7 s, 3.76e7 steps = 8.8e10 grain-steps:
 # ~63 min on this machine (3e7 grain-steps/s, dpp ~1.3x hpp), plus ~4 min once for the
 # packing (docs/packing.md: sediment at friction 0.1, 0.53 s at Gamma = 0.042, relax;
-# interior phi0 = 0.432 for seed 1; cached, shared by all scene_a_*).
+# interior phi0 = 0.432 (seed 1), 0.431 (seed 2); cached, shared by all scene_a_*).
 name: scene-a-dpp-g010
 seed: 1
 model: dem
