@@ -414,6 +414,7 @@ def make_dataset(sc: Scenario | None = None) -> xr.Dataset:
         "layer_height": sc.height,
         "dt": 2.7e-7,
         "n_grains": n_grains,
+        "prep_gamma_max": 0.042,  # scene A's preparation shaking
         "wall_seconds": 1.0,
         "completed": 1,
     }
