@@ -28,7 +28,12 @@ from liqsim.config.derived import (
 )
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
-from liqsim.grains.deposition import PROTOCOL_VERSION, packing_statistics
+from liqsim.grains.deposition import (
+    PROTOCOL_VERSION,
+    contacts_per_grain,
+    interior_porosity,
+    packing_statistics,
+)
 from liqsim.grains.placement import initial_placement, trim_to_height
 from liqsim.grains.state import GrainState
 from liqsim.grains.wall import make_wall
@@ -178,12 +183,12 @@ def prepare_packing(
     }
     sample = model.sample(2.0 * spec.grains.diameter.mean, 1)
     info["porosity"] = float(sample["mean_porosity"])
-    info.update(
-        packing_statistics(
-            state.x, state.z, state.r, n, width, spec.grains.diameter.mean,
-            info["surface_height"], state.start, state.nbr, model._fn, gamma_max,
-        )
-    )  # fmt: skip
+    d_mean = spec.grains.diameter.mean
+    phi = interior_porosity(
+        state.x, state.z, state.r, n, width, d_mean, info["surface_height"], 2.0 * d_mean
+    )
+    contacts = contacts_per_grain(state.start, state.nbr, model._fn, n)
+    info.update(packing_statistics(phi, contacts, gamma_max))
     return state, info
 
 

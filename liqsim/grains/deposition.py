@@ -75,23 +75,17 @@ def contacts_per_grain(start, nbr, fn_store, n_mobile):
     return count
 
 
-def packing_statistics(
-    x: np.ndarray,
-    z: np.ndarray,
-    r: np.ndarray,
-    n_mobile: int,
-    width: float,
-    d_mean: float,
-    surface_height: float,
-    start: np.ndarray,
-    nbr: np.ndarray,
-    fn_store: np.ndarray,
-    gamma_max: float,
-) -> dict:
+def packing_statistics(phi: np.ndarray, contacts: np.ndarray, gamma_max: float) -> dict:
     """The numbers `liqsim prepare` reports and the packing file keeps (docs/packing.md).
 
-    Sub-layers are two mean diameters thick. `gamma_max` is the largest Γ = Aω²/g the wall
-    applied during preparation.
+    Parameters
+    ----------
+    phi : numpy.ndarray
+        Interior sub-layer porosities (`interior_porosity`, sub-layers 2 d̄ thick).
+    contacts : numpy.ndarray
+        Load-bearing contacts of each mobile grain (`contacts_per_grain`).
+    gamma_max : float
+        The largest Γ = Aω²/g the wall applied during preparation.
 
     Returns
     -------
@@ -99,18 +93,17 @@ def packing_statistics(
         ``phi0_sublayers`` (list, interior, bottom to top), ``phi0_interior_min``,
         ``phi0_interior_mean``, ``phi0_interior_max``, ``coordination`` (mean load-bearing
         contacts per mobile grain), ``rattler_fraction`` (mobile grains with fewer than two
-        contacts), ``prep_gamma_max`` and ``protocol_version``.
+        contacts), ``prep_gamma_max`` and ``protocol_version``; NaN where there is nothing
+        to average.
     """
-    phi = interior_porosity(x, z, r, n_mobile, width, d_mean, surface_height, 2.0 * d_mean)
-    contacts = contacts_per_grain(start, nbr, fn_store, n_mobile)
     nan = float("nan")
     return {
         "phi0_sublayers": [float(v) for v in phi],
         "phi0_interior_min": float(phi.min()) if phi.size else nan,
         "phi0_interior_mean": float(phi.mean()) if phi.size else nan,
         "phi0_interior_max": float(phi.max()) if phi.size else nan,
-        "coordination": float(contacts.mean()) if n_mobile else nan,
-        "rattler_fraction": float(np.mean(contacts < 2)) if n_mobile else nan,
+        "coordination": float(contacts.mean()) if contacts.size else nan,
+        "rattler_fraction": float(np.mean(contacts < 2)) if contacts.size else nan,
         "prep_gamma_max": float(gamma_max),
         "protocol_version": PROTOCOL_VERSION,
     }

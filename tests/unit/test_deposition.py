@@ -153,8 +153,7 @@ def _one_grain(spec):
 
 
 def test_statistics_of_an_empty_interior_are_nan():
-    out = packing_statistics(
-        np.array([0.0]), np.array([0.005]), np.array([0.005]), 1, 0.1, 0.01, 0.01,
-        np.array([0, 0]), np.zeros(0, dtype=np.int64), np.zeros(0), 0.0,
-    )  # fmt: skip
-    assert math.isnan(out["phi0_interior_mean"]) and out["coordination"] == 0.0
+    out = packing_statistics(np.zeros(0), np.array([2, 3, 1]), 0.0)
+    assert math.isnan(out["phi0_interior_mean"]) and out["phi0_sublayers"] == []
+    assert out["coordination"] == pytest.approx(2.0)
+    assert out["rattler_fraction"] == pytest.approx(1 / 3)
