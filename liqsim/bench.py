@@ -48,6 +48,8 @@ class BenchResult:
     wall_seconds: float
     grain_steps_per_second: float
     fluid_fraction: float
+    dt: float
+    simulated_seconds_per_hour: float
     neighbor_rebuilds: int
     contacts_per_grain: float
     memory_bytes_per_grain: float
@@ -57,23 +59,29 @@ class BenchResult:
         return dict(self.__dict__)
 
 
-def scene_spec(scene: str, mode: str, width: float | None = None) -> RunSpec:
-    """The run spec of a benchmark scene at the papers' material parameters."""
+def scene_spec(
+    scene: str, mode: str, width: float | None = None, softening: float = 1.0
+) -> RunSpec:
+    """The run spec of a benchmark scene at the papers' material parameters.
+
+    `softening` scales k_n and k_t (``contact.softening``; the time step follows).
+    """
     if scene not in SCENES:
         from liqsim.errors import LiqsimError
 
         raise LiqsimError(f"Unknown scene {scene!r}; allowed: {', '.join(SCENES)}.")
     w, h = SCENES[scene]
-    return build_spec(
-        {
-            "name": f"bench-{scene}",
-            "layer": {"width": width or w, "height": h},
-            "fluid": {"mode": mode, "permeability": 6.1e-11},
-            "shaking": [
-                {"waveform": "sine", "amplitude": 4.31e-4, "frequency": 12.04, "duration": 1.0}
-            ],
-        }
-    )
+    d = {
+        "name": f"bench-{scene}",
+        "layer": {"width": width or w, "height": h},
+        "fluid": {"mode": mode, "permeability": 6.1e-11},
+        "shaking": [
+            {"waveform": "sine", "amplitude": 4.31e-4, "frequency": 12.04, "duration": 1.0}
+        ],
+    }
+    if softening != 1.0:
+        d["contact"] = {"softening": softening}
+    return build_spec(d)
 
 
 def prepared_state(spec: RunSpec):
@@ -100,6 +108,7 @@ def bench(
     steps: int = 20000,
     warmup: int = 2000,
     width: float | None = None,
+    softening: float = 1.0,
 ) -> BenchResult:
     """Time `steps` shaken steps after `warmup` on a settled packing of `scene`.
 
@@ -113,9 +122,12 @@ def bench(
         Timed steps and untimed steps before them (compilation, elastic adjustment).
     width : float, optional
         Override the layer width (the scaling study widens the layer).
+    softening : float
+        ``contact.softening``. The packing is the full-stiffness one (the same layer for
+        every softening); the fluid fill lets it relax at the softened stiffness.
     """
-    spec = scene_spec(scene, mode, width)
-    r = time_steps(spec, prepared_state(spec), steps, warmup)
+    spec = scene_spec(scene, mode, width, softening)
+    r = time_steps(spec, prepared_state(scene_spec(scene, mode, width)), steps, warmup)
     r.scene = scene
     return r
 
@@ -144,10 +156,19 @@ def time_steps(
         wall_seconds=wall,
         grain_steps_per_second=n * steps / wall,
         fluid_fraction=model.fluid_seconds / wall if wall > 0 else 0.0,
+        dt=model.dt,
+        simulated_seconds_per_hour=3600.0 * steps * model.dt / wall,
         neighbor_rebuilds=model.n_rebuilds,
         contacts_per_grain=contacts,
         memory_bytes_per_grain=model.memory_bytes() / n,
         machine=f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores",
+    )
+
+
+def copy_state(state: GrainState) -> GrainState:
+    """An independent copy of a grain state (neighbour list and histories included)."""
+    return GrainState.from_dict(
+        {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in state.to_dict().items()}
     )
 
 
@@ -192,3 +213,78 @@ def scaling_study(mode: str = "hpp", steps: int = 2000, counts=(1e3, 1e4, 1e5)) 
         r.scene = f"scene_a@{spec.layer.width:.3g}m"
         results.append(r)
     return results
+
+
+@dataclass
+class PeerRow:
+    """liqsim and LAMMPS on the same layer, same thread/rank count, measured back to back."""
+
+    threads: int
+    n_grains: int
+    steps: int
+    liqsim: float  # grain-steps/s, best of the repeats
+    lammps: float  # grain-steps/s, best of the repeats
+    liqsim_runs: list
+    lammps_runs: list
+    load_average: float
+
+    @property
+    def ratio(self) -> float:
+        return self.liqsim / self.lammps
+
+    def as_dict(self) -> dict:
+        return {**self.__dict__, "ratio": self.ratio}
+
+
+def peer_comparison(
+    scene: str = "scene_a",
+    steps: int = 20000,
+    warmup: int = 2000,
+    threads: tuple[int, ...] = (1, 2),
+    repeats: int = 3,
+) -> list[PeerRow]:
+    """liqsim (hpp) against LAMMPS gran/hooke/history on the same settled, fluid-filled layer.
+
+    For each thread count, liqsim on that many numba threads and LAMMPS on that many MPI
+    ranks alternate `repeats` times (A, B, A, B, ...) from the same state, each shaken by
+    the benchmark sine for `warmup` untimed and `steps` timed steps; the best of each is
+    kept, since on a shared machine the slowest runs measure the other jobs. See
+    `liqsim.peer` for how the contact law and material map onto LAMMPS's input.
+    """
+    from liqsim import peer
+
+    spec = scene_spec(scene, "hpp")
+    state = prepared_state(spec)
+    model = Model(spec, state)
+    fill_fluid(model, spec)
+    filled = copy_state(state)
+    shake = spec.shaking[0]
+    rows = []
+    previous = numba.get_num_threads()
+    try:
+        for t in threads:
+            numba.set_num_threads(t)
+            ours, theirs = [], []
+            for _ in range(repeats):
+                r = time_steps(spec, copy_state(filled), steps, warmup, fill=False)
+                ours.append(r.grain_steps_per_second)
+                p = peer.run_lammps(
+                    Model(spec, copy_state(filled)), t, steps, warmup, shake.amplitude,
+                    shake.frequency,
+                )  # fmt: skip
+                theirs.append(p.grain_steps_per_second)
+            rows.append(
+                PeerRow(
+                    t,
+                    state.n_mobile,
+                    steps,
+                    max(ours),
+                    max(theirs),
+                    ours,
+                    theirs,
+                    os.getloadavg()[0],
+                )  # fmt: skip
+            )
+    finally:
+        numba.set_num_threads(previous)
+    return rows

@@ -300,9 +300,22 @@ def bench(
     mode: Annotated[str, typer.Option("--mode", help="dry, hpp or dpp.")] = "hpp",
     steps: Annotated[int, typer.Option("--steps", min=1, help="Timed steps.")] = 20000,
     json_path: Annotated[Path | None, typer.Option("--json", help="Write results here.")] = None,
+    softening: Annotated[
+        float, typer.Option("--softening", min=1e-6, max=1.0, help="contact.softening.")
+    ] = 1.0,
     scaling: Annotated[
         bool, typer.Option("--scaling", help="Sweep N from 1e3 to 1e5 grains (wider layers).")
     ] = False,
+    peer: Annotated[
+        bool,
+        typer.Option("--peer", help="Time LAMMPS on the same layer, back to back (hpp)."),
+    ] = False,
+    threads: Annotated[
+        str, typer.Option("--threads", help="With --peer: thread/rank counts, e.g. 1,2.")
+    ] = "1,2",
+    repeats: Annotated[
+        int, typer.Option("--repeats", min=1, help="With --peer: alternations per count.")
+    ] = 3,
 ):
     """Measure grain-steps per second on a settled packing (see docs/performance.md)."""
     import json
@@ -312,16 +325,53 @@ def bench(
 
     if mode not in ("dry", "hpp", "dpp"):
         raise LiqsimError(f"Invalid value for `--mode`: {mode!r}. Allowed: dry, hpp, dpp.")
-    results = scaling_study(mode, steps) if scaling else [run_bench(scene, mode, steps)]
+    if peer:
+        _bench_peer(scene, steps, threads, repeats, json_path)
+        return
+    if scaling:
+        results = scaling_study(mode, steps)
+    else:
+        results = [run_bench(scene, mode, steps, softening=softening)]
     out = [r.as_dict() for r in results]
     for r in out:
         typer.echo(
             f"{r['scene']:<10} {r['mode']:<4} N={r['n_grains']:<7} threads={r['threads']} "
             f"{r['grain_steps_per_second']:.3g} grain-steps/s, "
-            f"fluid {100 * r['fluid_fraction']:.1f}%"
+            f"fluid {100 * r['fluid_fraction']:.1f}%, "
+            f"{r['simulated_seconds_per_hour']:.3g} simulated s per wall hour"
         )
     if json_path:
         json_path.write_text(json.dumps(out[0] if len(out) == 1 else out, indent=2))
+
+
+def _bench_peer(scene: str, steps: int, threads: str, repeats: int, json_path) -> None:
+    import json
+
+    from liqsim import peer
+    from liqsim.bench import peer_comparison
+
+    try:
+        counts = tuple(int(t) for t in threads.split(","))
+    except ValueError:
+        counts = ()
+    if not counts or min(counts) < 1:
+        raise LiqsimError(
+            f"Invalid value for `--threads`: {threads!r}. Allowed: comma-separated positive "
+            "integers, e.g. 1,2."
+        )
+    why = peer.missing_tools(max(counts))
+    if why:
+        typer.echo(f"peer benchmark skipped: {why}")
+        return
+    rows = peer_comparison(scene, steps, threads=counts, repeats=repeats)
+    for r in rows:
+        typer.echo(
+            f"{scene} hpp N={r.n_grains} threads/ranks={r.threads}: liqsim {r.liqsim:.3g}, "
+            f"LAMMPS {r.lammps:.3g} grain-steps/s, ratio {r.ratio:.2f} "
+            f"(best of {repeats}; load {r.load_average:.1f})"
+        )
+    if json_path:
+        json_path.write_text(json.dumps([r.as_dict() for r in rows], indent=2))
 
 
 @app.command()

@@ -298,7 +298,7 @@ class Model:
             s.n_mobile, s.width, self.skin, self.kn, self.kt, self.gamma, self.mu, GRAVITY,
             self.rho_f, self.water_level,
             ev.code, ev.amplitude, ev.omega, ev.t_start, ev.x_start, ev.rec_t, ev.rec_x,
-            numba.get_num_threads(), OVERLAP_LIMIT,
+            numba.get_num_threads(), OVERLAP_LIMIT, self.fluid is not None,
         )  # fmt: skip
         self.max_overlap = max(self.max_overlap, ov)
         self.n_rebuilds += nreb

@@ -11,9 +11,16 @@ from liqsim.fluid.grid import FluidGrid
 from liqsim.fluid.permeability import kozeny_carman
 from liqsim.fluid.pressure import PressureSolver, pressure_gradient, solid_flux_source
 
+# the pressure matrix (storage βφA and face transmissibilities from κ) is rebuilt and
+# refactorized only when some node's φ or κ has moved by more than this fraction from the
+# values it was built with; between refreshes every matrix entry is within this fraction
+# of the exact one (docs/performance.md, "Coefficient reuse")
+COEFFICIENT_TOLERANCE = 5.0e-3
+
 _STATE_FIELDS = (
     "pressure",
     "porosity",
+    "coefficient_porosity",
     "permeability",
     "mean_square_radius",
     "solid_velocity_x",
@@ -46,14 +53,21 @@ class FluidCoupling:
         grains in the water at each update.
     porosity_min, porosity_max : float
         Porosity clamps for full and empty nodes.
+    coefficient_tolerance : float
+        Reuse the pressure matrix and its factorization while every node's φ and κ stay
+        within this relative distance of the values the matrix was built with (0: rebuild
+        at every update).
 
     Attributes
     ----------
     pressure : numpy.ndarray
         P' (Pa) at the nodes, shape ``grid.shape`` = (nz_nodes, nx); row 0 on the wall
         line, the last row on the water level (always 0).
-    porosity, permeability, mean_square_radius, solid_velocity_x, solid_velocity_z, source
+    porosity, mean_square_radius, solid_velocity_x, solid_velocity_z, source
         Nodal fields of the last update (``source`` is S_n = ∫∇·u_s dA, m² s⁻¹).
+    permeability, coefficient_porosity
+        κ and φ the pressure matrix was last built with (within ``coefficient_tolerance``
+        of the last update's).
     time : float
         Simulated time advanced by `update` calls (s).
     timings : dict
@@ -82,6 +96,7 @@ class FluidCoupling:
         r2_default: float | None = None,
         porosity_min: float = transfer.POROSITY_MIN,
         porosity_max: float = transfer.POROSITY_MAX,
+        coefficient_tolerance: float = COEFFICIENT_TOLERANCE,
     ):
         if not 0.0 < porosity_min < porosity_max < 1.0:
             raise ValueError("need 0 < porosity_min < porosity_max < 1")
@@ -93,6 +108,8 @@ class FluidCoupling:
         self.r2_default = None if r2_default is None else float(r2_default)
         self.porosity_min = float(porosity_min)
         self.porosity_max = float(porosity_max)
+        self.coefficient_tolerance = float(coefficient_tolerance)
+        self._coefficient_alpha: float | None = None
         self.solver = PressureSolver(
             grid,
             compressibility=compressibility,
@@ -108,6 +125,7 @@ class FluidCoupling:
         self._nodal = np.zeros((4, n_nodes))  # porosity, ux, uz, r2
         self.pressure = np.zeros(shape)
         self.porosity = np.full(shape, self.porosity_max)
+        self.coefficient_porosity = np.full(shape, self.porosity_max)
         self.permeability = np.zeros(shape)
         self.mean_square_radius = np.zeros(shape)
         self.solid_velocity_x = np.zeros(shape)
@@ -124,6 +142,7 @@ class FluidCoupling:
             "seepage": 0.0,
             "n_updates": 0,
             "n_seepage": 0,
+            "n_coefficient_updates": 0,
         }
 
     # grain -> grid -> pressure ---------------------------------------------------------
@@ -219,9 +238,14 @@ class FluidCoupling:
         self.solid_velocity_z = nodal[2].reshape(shape).copy()
         self.mean_square_radius = nodal[3].reshape(shape).copy()
         t1 = time.perf_counter()
-        self.permeability = kozeny_carman(self.porosity, self.mean_square_radius, self.alpha)
+        kappa = kozeny_carman(self.porosity, self.mean_square_radius, self.alpha)
+        if self._coefficients_moved(kappa):
+            self.permeability = kappa
+            self.coefficient_porosity = self.porosity.copy()
+            self._coefficient_alpha = self.alpha
+            self.solver.set_coefficients(self.porosity, kappa)
+            self.timings["n_coefficient_updates"] += 1
         self.source = solid_flux_source(g, self.solid_velocity_x, self.solid_velocity_z)
-        self.solver.set_coefficients(self.porosity, self.permeability)
         t2 = time.perf_counter()
         self.pressure = self.solver.step(self.pressure, interval, self.source, 0.0)
         t3 = time.perf_counter()
@@ -234,6 +258,17 @@ class FluidCoupling:
         tm["solve"] += t3 - t2
         tm["gradient"] += t4 - t3
         tm["n_updates"] += 1
+
+    def _coefficients_moved(self, kappa: np.ndarray) -> bool:
+        """Whether φ or κ of some node left the tolerance band of the matrix in use."""
+        if self._coefficient_alpha != self.alpha or self.coefficient_tolerance <= 0.0:
+            return True
+        tol = self.coefficient_tolerance
+        return bool(
+            np.max(np.abs(kappa - self.permeability) - tol * self.permeability) > 0.0
+            or np.max(np.abs(self.porosity - self.coefficient_porosity)
+                      - tol * self.coefficient_porosity) > 0.0
+        )  # fmt: skip
 
     # grid -> grain ---------------------------------------------------------------------
     def seepage_forces(
@@ -335,6 +370,7 @@ class FluidCoupling:
     def load_state(self, state: dict[str, np.ndarray]) -> None:
         """Restore from `state`; shapes must match this grid."""
         shape = self.grid.shape
+        state = {"coefficient_porosity": state["porosity"], **state}  # older checkpoints
         for name in _STATE_FIELDS:
             value = np.array(state[name], dtype=np.float64, copy=True)
             if value.shape != shape:
@@ -343,7 +379,8 @@ class FluidCoupling:
         self.time = float(state["time"])
         self.solver.scheme.startup_remaining = int(state["startup_remaining"])
         if np.all(self.permeability > 0):
-            self.solver.set_coefficients(self.porosity, self.permeability)
+            self.solver.set_coefficients(self.coefficient_porosity, self.permeability)
+            self._coefficient_alpha = self.alpha
         self.grad_x, self.grad_z = pressure_gradient(self.grid, self.pressure)
 
 

@@ -22,6 +22,7 @@ from collections.abc import Callable
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from liqsim.errors import LiqsimError
 from liqsim.fluid.grid import FluidGrid
@@ -86,13 +87,28 @@ def net_inflow(pressure: np.ndarray, tx: np.ndarray, tz: np.ndarray) -> np.ndarr
     from its x-neighbours and from the row below; what leaves through the water level is
     not included (see `PressureSolver.outflow`).
     """
-    p = pressure
-    fx = tx * (np.roll(p, -1, axis=1) - p)  # from (j, i+1) into (j, i)
-    fz = tz * (p[1:] - p[:-1])  # from (j+1, i) into (j, i)
-    q = fx - np.roll(fx, 1, axis=1)
-    q[:-1] += fz
-    q[1:] -= fz
+    p = np.ascontiguousarray(pressure, dtype=np.float64)
+    q = np.empty_like(p)
+    _net_inflow(p, np.ascontiguousarray(tx), np.ascontiguousarray(tz), q)
     return q
+
+
+@njit(cache=True)
+def _net_inflow(p, tx, tz, q):
+    """`net_inflow` as one loop (the operations and their order of the vectorised form:
+    fx = T_x (P_{i+1} − P_i), q = fx_i − fx_{i−1} + fz_j − fz_{j−1})."""
+    nzn, nx = p.shape
+    for j in range(nzn):
+        for i in range(nx):
+            ir = i + 1 if i + 1 < nx else 0
+            il = i - 1 if i > 0 else nx - 1
+            il_r = i  # right neighbour of il
+            v = tx[j, i] * (p[j, ir] - p[j, i]) - tx[j, il] * (p[j, il_r] - p[j, il])
+            if j < nzn - 1:
+                v += tz[j, i] * (p[j + 1, i] - p[j, i])
+            if j > 0:
+                v -= tz[j - 1, i] * (p[j, i] - p[j - 1, i])
+            q[j, i] = v
 
 
 def solid_flux_source(grid: FluidGrid, ux: np.ndarray, uz: np.ndarray) -> np.ndarray:
@@ -114,15 +130,31 @@ def solid_flux_source(grid: FluidGrid, ux: np.ndarray, uz: np.ndarray) -> np.nda
     numpy.ndarray
         Shape ``grid.shape``.
     """
-    ux = np.asarray(ux, dtype=np.float64)
-    uz = np.asarray(uz, dtype=np.float64)
-    fx = 0.5 * (ux + np.roll(ux, -1, axis=1)) * grid.row_height[:, None]  # out through x+ face
-    s = fx - np.roll(fx, 1, axis=1)
-    fz = 0.5 * (uz[:-1] + uz[1:]) * grid.dx  # up through the face between rows j and j+1
-    s[:-1] += fz
-    s[1:] -= fz
-    s[-1] += uz[-1] * grid.dx
-    return s
+    ux = np.ascontiguousarray(ux, dtype=np.float64)
+    uz = np.ascontiguousarray(uz, dtype=np.float64)
+    out = np.empty_like(ux)
+    _solid_flux_source(ux, uz, grid.row_height, grid.dx, out)
+    return out
+
+
+@njit(cache=True)
+def _solid_flux_source(ux, uz, row_height, dx, s):
+    """`solid_flux_source` as one loop: x faces ½(u_i + u_{i+1}) h_j, z faces ½(u_j + u_{j+1}) dx
+    (the operations and their order of the vectorised form)."""
+    nzn, nx = ux.shape
+    for j in range(nzn):
+        h = row_height[j]
+        for i in range(nx):
+            ir = i + 1 if i + 1 < nx else 0
+            il = i - 1 if i > 0 else nx - 1
+            v = 0.5 * (ux[j, i] + ux[j, ir]) * h - 0.5 * (ux[j, il] + ux[j, i]) * h
+            if j < nzn - 1:
+                v += 0.5 * (uz[j, i] + uz[j + 1, i]) * dx
+            if j > 0:
+                v -= 0.5 * (uz[j - 1, i] + uz[j, i]) * dx
+            if j == nzn - 1:
+                v += uz[j, i] * dx
+            s[j, i] = v
 
 
 def pressure_gradient(grid: FluidGrid, pressure: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -132,13 +164,27 @@ def pressure_gradient(grid: FluidGrid, pressure: np.ndarray) -> tuple[np.ndarray
     condition ∂P'/∂z = 0, the same mirror condition the flux discretisation imposes);
     one-sided second order ``(3P_N − 4P_{N−1} + P_{N−2})/(2dz)`` on the top row.
     """
-    p = np.asarray(pressure, dtype=np.float64)
-    gx = (np.roll(p, -1, axis=1) - np.roll(p, 1, axis=1)) / (2.0 * grid.dx)
+    p = np.ascontiguousarray(pressure, dtype=np.float64)
+    gx = np.empty_like(p)
     gz = np.empty_like(p)
-    gz[0] = 0.0
-    gz[1:-1] = (p[2:] - p[:-2]) / (2.0 * grid.dz)
-    gz[-1] = (3.0 * p[-1] - 4.0 * p[-2] + p[-3]) / (2.0 * grid.dz)
+    _pressure_gradient(p, grid.dx, grid.dz, gx, gz)
     return gx, gz
+
+
+@njit(cache=True)
+def _pressure_gradient(p, dx, dz, gx, gz):
+    nzn, nx = p.shape
+    for j in range(nzn):
+        for i in range(nx):
+            ir = i + 1 if i + 1 < nx else 0
+            il = i - 1 if i > 0 else nx - 1
+            gx[j, i] = (p[j, ir] - p[j, il]) / (2.0 * dx)
+            if j == 0:
+                gz[j, i] = 0.0
+            elif j < nzn - 1:
+                gz[j, i] = (p[j + 1, i] - p[j - 1, i]) / (2.0 * dz)
+            else:
+                gz[j, i] = (3.0 * p[j, i] - 4.0 * p[j - 1, i] + p[j - 2, i]) / (2.0 * dz)
 
 
 class MatrixPattern:

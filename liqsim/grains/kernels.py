@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit, prange
 
 from liqsim.grains.contact import contact_force
-from liqsim.grains.neighbors import build_neighbor_list, periodic_dx
+from liqsim.grains.neighbors import build_neighbor_list, near_dx
 from liqsim.grains.wall import wall_motion
 
 # below this many mobile grains per thread, the per-step thread barriers cost more than the
@@ -70,13 +70,15 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
 def _chunk_forces(
     lo, hi, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
 ):  # fmt: skip
     """Forces of the grains lo..hi−1 and of their pairs; returns the largest overlap / radius.
 
     m du/dt = m g − V_imm ρ_f g + Σ_j F_ij + F_ext (docs/physics.md §2; F_ext is the seepage force).
-    Reactions on grains j ≥ hi are stored per contact in (cfx, cfz, ctq) for `_add_cross`.
-    Forces on wall grains are not accumulated (the wall's motion is prescribed).
+    Reactions on grains j ≥ hi are stored per contact in (cfx, cfz, ctq) for the serial
+    pass of `compute_forces`. Forces on wall grains are not accumulated (the wall's motion
+    is prescribed). The per-contact F_n, F_t (`fn_store`, `ft_store`, read by the output)
+    are written only when `store` is true: `advance` asks for them on its last step.
     """
     for i in range(lo, hi):
         fx[i] = ext_fx[i]
@@ -86,16 +88,30 @@ def _chunk_forces(
             fz[i] += rho_f * gravity * immersed_volume(z[i], r[i], volume[i], water_level)
     max_overlap = 0.0
     for i in range(lo, hi):
+        xi_ = x[i]
+        zi = z[i]
+        ri = r[i]
+        vxi = vx[i]
+        vzi = vz[i]
+        wri = w[i] * ri
+        imi = inv_m[i]
+        # i's sums held in registers; they already hold the reactions of pairs (i', i),
+        # i' < i, so the summation order is that of adding into fx[i] directly
+        fxi = fx[i]
+        fzi = fz[i]
+        tqi = tq[i]
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
-            dx = periodic_dx(x[j] - x[i], width)
-            dz = z[j] - z[i]
-            rs = r[i] + r[j]
+            dx = near_dx(x[j] - xi_, width)
+            dz = z[j] - zi
+            rj = r[j]
+            rs = ri + rj
             d2 = dx * dx + dz * dz
             if d2 >= rs * rs:
                 xi[k] = 0.0  # contact open: history dropped
-                fn_store[k] = 0.0
-                ft_store[k] = 0.0
+                if store:
+                    fn_store[k] = 0.0
+                    ft_store[k] = 0.0
                 if j >= hi and j < n_mobile:
                     cfx[k] = 0.0
                     cfz[k] = 0.0
@@ -106,34 +122,42 @@ def _chunk_forces(
             nz = dz / d
             delta = rs - d
             # contact-point velocity of i relative to j (i's point at +r_i n, j's at −r_j n)
-            vcx = (vx[i] + w[i] * r[i] * nz) - (vx[j] - w[j] * r[j] * nz)
-            vcz = (vz[i] - w[i] * r[i] * nx) - (vz[j] + w[j] * r[j] * nx)
+            wrj = w[j] * rj
+            vcx = (vxi + wri * nz) - (vx[j] - wrj * nz)
+            vcz = (vzi - wri * nx) - (vz[j] + wrj * nx)
             tx = -nz
             tz = nx
             vn = vcx * nx + vcz * nz
             vt = vcx * tx + vcz * tz
-            m_eff = 1.0 / (inv_m[i] + inv_m[j])
+            m_eff = 1.0 / (imi + inv_m[j])
             fn, ft, xi[k] = contact_force(delta, vn, vt, xi[k], m_eff, kn, kt, gamma, mu, dt)
-            fn_store[k] = fn
-            ft_store[k] = ft
+            if store:
+                fn_store[k] = fn
+                ft_store[k] = ft
             # force on i: −F_n n + F_t t; equal and opposite on j
             fix = -fn * nx + ft * tx
             fiz = -fn * nz + ft * tz
             lever = nz * fix - nx * fiz
-            fx[i] += fix
-            fz[i] += fiz
-            tq[i] += r[i] * lever
+            fxi += fix
+            fzi += fiz
+            tqi += ri * lever
             if j < hi:
                 fx[j] -= fix
                 fz[j] -= fiz
-                tq[j] += r[j] * lever
+                tq[j] += rj * lever
             elif j < n_mobile:
                 cfx[k] = -fix
                 cfz[k] = -fiz
-                ctq[k] = r[j] * lever
-            ov = delta / min(r[i], r[j])
-            if ov > max_overlap:
-                max_overlap = ov
+                ctq[k] = rj * lever
+            # largest overlap / smaller radius, dividing only for a new maximum
+            rmin = ri if ri < rj else rj
+            if delta >= max_overlap * rmin * (1.0 - 1e-12):  # margin for rounding
+                ov = delta / rmin
+                if ov > max_overlap:
+                    max_overlap = ov
+        fx[i] = fxi
+        fz[i] = fzi
+        tq[i] = tqi
     return max_overlap
 
 
@@ -141,13 +165,14 @@ def _chunk_forces(
 def _forces_threads(
     bounds, chunk_overlap, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
 ):  # fmt: skip
     for c in prange(bounds.shape[0] - 1):
         chunk_overlap[c] = _chunk_forces(
             bounds[c], bounds[c + 1], x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+            store,
         )  # fmt: skip
 
 
@@ -156,20 +181,23 @@ def compute_forces(
     x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
     n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
-    fx, fz, tq, threads,
+    fx, fz, tq, threads, store=True, chunk_overlap=None,
 ):  # fmt: skip
     """Total force and torque on every mobile grain; returns the largest overlap / radius.
 
     Chunks run on threads when `threads` is true, else one after the other; either way the
-    cross-chunk reactions are added afterwards in a fixed order.
+    cross-chunk reactions are added afterwards in a fixed order. `store`: write the
+    per-contact F_n, F_t; `chunk_overlap`: scratch of length n_chunks (allocated if None).
     """
     n_chunks = bounds.shape[0] - 1
-    chunk_overlap = np.zeros(n_chunks)
+    if chunk_overlap is None:
+        chunk_overlap = np.zeros(n_chunks)
     if threads:
         _forces_threads(
             bounds, chunk_overlap, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+            store,
         )  # fmt: skip
     else:
         for c in range(n_chunks):
@@ -177,6 +205,7 @@ def compute_forces(
                 bounds[c], bounds[c + 1], x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx,
                 ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
                 n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+                store,
             )  # fmt: skip
     for q in range(cross.shape[0]):
         k = cross[q]
@@ -188,32 +217,62 @@ def compute_forces(
 
 
 @njit(cache=True)
-def _chunk_drift(
-    lo, hi, dt, x, z, vx, vz, w, ax, az, aw, vpx, vpz, vpw, disp_x, disp_z, x_ref, z_ref, width
+def _chunk_kick_drift(
+    lo, hi, dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia,
+    vpx, vpz, vpw, track, disp_x, disp_z, x_ref, z_ref, width,
 ):  # fmt: skip
-    """Half-kick and drift of grains lo..hi−1; returns their largest squared displacement
-    since the last neighbour-list build."""
+    """Grains lo..hi−1: the previous step's second half-kick (if `kick`), then this step's
+    half-kick and drift, in one pass; returns their largest squared displacement since the
+    last neighbour-list build.
+
+    The two half-kicks are kept as two additions (not one full kick), so the arithmetic is
+    exactly that of separate kick and drift passes. vp = v + Δt a is the predicted
+    end-of-step velocity the contact law uses. `track`: accumulate the displacement since
+    the last fluid update (dpp only).
+    """
+    h = 0.5 * dt
     m_d2 = 0.0
     for i in range(lo, hi):
-        hx = vx[i] + 0.5 * dt * ax[i]
-        hz = vz[i] + 0.5 * dt * az[i]
-        hw = w[i] + 0.5 * dt * aw[i]
-        vpx[i] = hx + 0.5 * dt * ax[i]
-        vpz[i] = hz + 0.5 * dt * az[i]
-        vpw[i] = hw + 0.5 * dt * aw[i]
+        axi = ax[i]
+        azi = az[i]
+        awi = aw[i]
+        vxi = vx[i]
+        vzi = vz[i]
+        wi = w[i]
+        if kick:
+            axi = fx[i] * inv_m[i]
+            azi = fz[i] * inv_m[i]
+            awi = tq[i] * inv_inertia[i]
+            ax[i] = axi
+            az[i] = azi
+            aw[i] = awi
+            vxi += h * axi
+            vzi += h * azi
+            wi += h * awi
+        hx = vxi + h * axi
+        hz = vzi + h * azi
+        hw = wi + h * awi
+        vpx[i] = hx + h * axi
+        vpz[i] = hz + h * azi
+        vpw[i] = hw + h * awi
         vx[i] = hx
         vz[i] = hz
         w[i] = hw
-        x[i] += dt * hx
-        z[i] += dt * hz
-        disp_x[i] += dt * hx
-        disp_z[i] += dt * hz
-        if x[i] >= width:
-            x[i] -= width
-        elif x[i] < 0.0:
-            x[i] += width
-        ddx = periodic_dx(x[i] - x_ref[i], width)
-        ddz = z[i] - z_ref[i]
+        sx = dt * hx
+        sz = dt * hz
+        xn = x[i] + sx
+        zn = z[i] + sz
+        if track:
+            disp_x[i] += sx
+            disp_z[i] += sz
+        if xn >= width:
+            xn -= width
+        elif xn < 0.0:
+            xn += width
+        x[i] = xn
+        z[i] = zn
+        ddx = near_dx(xn - x_ref[i], width)
+        ddz = zn - z_ref[i]
         d2 = ddx * ddx + ddz * ddz
         if d2 > m_d2:
             m_d2 = d2
@@ -221,14 +280,14 @@ def _chunk_drift(
 
 
 @njit(cache=True, parallel=True)
-def _drift_threads(
-    bounds, chunk_d2, dt, x, z, vx, vz, w, ax, az, aw, vpx, vpz, vpw, disp_x, disp_z,
-    x_ref, z_ref, width,
+def _kick_drift_threads(
+    bounds, chunk_d2, dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia,
+    vpx, vpz, vpw, track, disp_x, disp_z, x_ref, z_ref, width,
 ):  # fmt: skip
     for c in prange(bounds.shape[0] - 1):
-        chunk_d2[c] = _chunk_drift(
-            bounds[c], bounds[c + 1], dt, x, z, vx, vz, w, ax, az, aw, vpx, vpz, vpw,
-            disp_x, disp_z, x_ref, z_ref, width,
+        chunk_d2[c] = _chunk_kick_drift(
+            bounds[c], bounds[c + 1], dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq,
+            inv_m, inv_inertia, vpx, vpz, vpw, track, disp_x, disp_z, x_ref, z_ref, width,
         )  # fmt: skip
 
 
@@ -265,7 +324,7 @@ def forces_once(
         x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
         start, nbr, xi, fn_store, ft_store, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
         n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
-        fx, fz, tq, False,
+        fx, fz, tq, False, True, None,
     )  # fmt: skip
 
 
@@ -277,7 +336,7 @@ def advance(
     start, nbr, xi, fn_store, ft_store,
     x_ref, z_ref, wall_ref, disp_x, disp_z,
     n_mobile, width, skin, kn, kt, gamma, mu, gravity, rho_f, water_level,
-    code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks, overlap_limit,
+    code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks, overlap_limit, track=True,
 ):  # fmt: skip
     """Advance the grains `n_steps` velocity-Verlet steps of `dt` from time `t`.
 
@@ -289,13 +348,20 @@ def advance(
     is rebuilt inside the loop whenever a pair could have closed the skin (2 max
     displacement > skin, wall displacement counted).
 
+    Two passes over the grains per step: one that finishes the previous step (second
+    half-kick) and starts this one (half-kick, drift), then the forces; a last half-kick
+    after the loop. The arithmetic is that of separate passes (same results, bit for bit).
+
     `n_chunks` (the thread count) fixes the force-summation order: same count, same result.
     Layers of fewer than MIN_GRAINS_PER_THREAD grains per thread run on one thread.
     The loop stops early when an overlap exceeds `overlap_limit` (as a fraction of the
     smaller radius) or turns non-finite: the step is beyond the contact law's stable range.
+    `track`: accumulate each grain's displacement in (disp_x, disp_z) (the dpp coupling
+    reads it; other modes skip the two stores).
 
     Returns (steps_done, t, start, nbr, xi, fn_store, ft_store, wall_ref, max_overlap,
     n_rebuilds, wall_x, wall_u); arrays are returned because a rebuild replaces them.
+    fn_store, ft_store hold the contact forces of the last step taken.
     """
     n_total = x.shape[0]
     n_wall = n_total - n_mobile
@@ -308,6 +374,7 @@ def advance(
     cfz = np.zeros(nbr.shape[0])
     ctq = np.zeros(nbr.shape[0])
     chunk_d2 = np.zeros(n_chunks)
+    chunk_overlap = np.zeros(n_chunks)
     vpx = np.empty(n_total)
     vpz = np.empty(n_total)
     vpw = np.empty(n_total)
@@ -319,20 +386,23 @@ def advance(
     wall_x = 0.0
     wall_u = 0.0
     steps_done = 0
+    kicked = True  # the state's velocities are whole-step ones
     for _step in range(n_steps):
         t_new = t + dt
         wall_x, wall_u = wall_motion(t_new, code, amplitude, omega, t_start, x_start, rec_t, rec_x)
-        # half-kick and drift of mobile grains
+        # second half-kick of the previous step (from the second step on), half-kick, drift
+        kick = _step > 0
         if threads:
-            _drift_threads(
-                bounds, chunk_d2, dt, x, z, vx, vz, w, ax, az, aw, vpx, vpz, vpw, disp_x, disp_z,
-                x_ref, z_ref, width,
+            _kick_drift_threads(
+                bounds, chunk_d2, dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m,
+                inv_inertia, vpx, vpz, vpw, track, disp_x, disp_z, x_ref, z_ref, width,
             )  # fmt: skip
         else:
-            chunk_d2[0] = _chunk_drift(
-                0, n_mobile, dt, x, z, vx, vz, w, ax, az, aw, vpx, vpz, vpw, disp_x, disp_z,
-                x_ref, z_ref, width,
+            chunk_d2[0] = _chunk_kick_drift(
+                0, n_mobile, dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m,
+                inv_inertia, vpx, vpz, vpw, track, disp_x, disp_z, x_ref, z_ref, width,
             )  # fmt: skip
+        kicked = False
         max_d2 = chunk_d2.max()
         # the wall: prescribed horizontal motion, vertically fixed
         for k in range(n_wall):
@@ -365,22 +435,22 @@ def advance(
             x, z, vpx, vpz, vpw, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
-            fx, fz, tq, threads,
+            fx, fz, tq, threads, _step == n_steps - 1, chunk_overlap,
         )  # fmt: skip
         if ov > max_overlap:
             max_overlap = ov
+        t = t_new
+        steps_done = _step + 1
         if not ov <= overlap_limit:  # runaway overlap or a non-finite state: stop here
             max_overlap = ov
-            t = t_new
-            steps_done = _step + 1
+            kicked = True  # left half-kicked, as the state was when the step blew up
+            # the contact forces of this step, for the report
             break
-        # second half-kick
+    if not kicked:  # the last step's second half-kick
         if threads:
             _kick_threads(bounds, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia)
         else:
             _chunk_kick(0, n_mobile, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia)
-        t = t_new
-        steps_done = _step + 1
     return (
         steps_done,
         t,

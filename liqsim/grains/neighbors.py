@@ -19,6 +19,20 @@ def periodic_dx(dx, width):
     return dx - width * math.floor(dx / width + 0.5)
 
 
+@njit(cache=True, inline="always")
+def near_dx(dx, width):
+    """`periodic_dx` for two points both in [0, width): |dx| < width, so one branch does.
+
+    Equal to `periodic_dx` (no floor, no division) except, at most, for a separation within
+    rounding of exactly width/2, far beyond any contact or skin distance.
+    """
+    if dx > 0.5 * width:
+        return dx - width
+    if dx < -0.5 * width:
+        return dx + width
+    return dx
+
+
 @njit(cache=True)
 def _cells(x, z, n_total, width, cell, zmin, ncx, ncz):
     cell_of = np.empty(n_total, dtype=np.int64)

@@ -36,6 +36,7 @@ LAYERS = {
     "liqsim.simulation": "run",
     "liqsim.sweep": "sweep",
     "liqsim.bench": "tools",
+    "liqsim.peer": "tools",
     "liqsim.cli": "cli",
     "liqsim.__main__": "cli",
 }

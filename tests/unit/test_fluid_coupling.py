@@ -157,6 +157,37 @@ def test_state_round_trip_reproduces_the_run() -> None:
         restored.load_state(bad)
 
 
+def test_reused_coefficients_stay_within_their_tolerance() -> None:
+    """Grains settling slowly and rattling: with `coefficient_tolerance` the matrix is
+    rebuilt only when some node's φ or κ has left the band (here 7 of 40 updates), the φ,
+    κ in use lie within the band of the exact ones at every update, and P' stays within
+    the tolerance (relative to max |P'|; measured 3e-4) of refreshing at every update."""
+    tol = 5.0e-3
+    exact, x0, z0, r, nm = coupling("backward_euler", coefficient_tolerance=0.0)
+    reused = coupling("backward_euler", coefficient_tolerance=tol)[0]
+    rng = np.random.default_rng(11)
+    x, z = x0.copy(), z0.copy()
+    worst = 0.0
+    for _ in range(40):
+        dx = rng.normal(0.0, 2e-6, x.size)
+        dz = rng.normal(-1e-6, 2e-6, x.size)  # a slow settlement plus rattling
+        dx[nm:] = 0.0
+        dz[nm:] = 0.0
+        x += dx
+        z[:nm] = np.maximum(z[:nm] + dz[:nm], D_GRAIN / 2)
+        for c in (exact, reused):
+            c.update(INTERVAL, x, z, r, dx, dz, None, None, nm)
+        np.testing.assert_array_equal(reused.porosity, exact.porosity)
+        k_used, phi_used = reused.permeability, reused.coefficient_porosity
+        assert np.all(np.abs(exact.permeability - k_used) <= tol * k_used)
+        assert np.all(np.abs(exact.porosity - phi_used) <= tol * phi_used)
+        scale = np.max(np.abs(exact.pressure))
+        worst = max(worst, np.max(np.abs(reused.pressure - exact.pressure)) / scale)
+    assert exact.timings["n_coefficient_updates"] == 40
+    assert 1 < reused.timings["n_coefficient_updates"] < 20
+    assert worst <= tol
+
+
 def test_explicit_scheme_refuses_a_coupling_interval_above_its_bound() -> None:
     c, x, z, r, nm = coupling("explicit")
     zero = np.zeros_like(x)
