@@ -78,14 +78,16 @@ def missing_tools(ranks: int) -> str | None:
 def write_data(path: Path, state, height: float) -> None:
     """LAMMPS ``atom_style sphere`` data file of the grain state: type 1 mobile, type 2 wall."""
     n, nt = state.n_mobile, state.n_total
+    x, z, r, vx, vz, w = (getattr(state, k).tolist() for k in ("x", "z", "r", "vx", "vz", "w"))
+    rho = float(state.density)
     lines = [
         "liqsim settled layer (x, z) -> LAMMPS (x, y)",
         "",
         f"{nt} atoms",
         "2 atom types",
         "",
-        f"0.0 {state.width!r} xlo xhi",
-        f"{-2.0 * state.r[n:].max()!r} {height!r} ylo yhi",
+        f"0.0 {float(state.width)!r} xlo xhi",
+        f"{-2.0 * float(state.r[n:].max())!r} {float(height)!r} ylo yhi",
         "-0.5 0.5 zlo zhi",
         "",
         "Atoms # sphere",
@@ -93,13 +95,10 @@ def write_data(path: Path, state, height: float) -> None:
     ]
     for i in range(nt):
         kind = 1 if i < n else 2
-        lines.append(
-            f"{i + 1} {kind} {2.0 * state.r[i]!r} {state.density!r} "
-            f"{state.x[i]!r} {state.z[i]!r} 0.0"
-        )
+        lines.append(f"{i + 1} {kind} {2.0 * r[i]!r} {rho!r} {x[i]!r} {z[i]!r} 0.0")
     lines += ["", "Velocities", ""]
     for i in range(nt):
-        lines.append(f"{i + 1} {state.vx[i]!r} {state.vz[i]!r} 0.0 0.0 0.0 {-state.w[i]!r}")
+        lines.append(f"{i + 1} {vx[i]!r} {vz[i]!r} 0.0 0.0 0.0 {-w[i]!r}")
     path.write_text("\n".join(lines) + "\n")
 
 
@@ -145,9 +144,9 @@ def run_lammps(model, ranks: int, steps: int, warmup: int, amplitude: float, fre
         raise RuntimeError(missing_tools(ranks))
     gravity = GRAVITY * (1.0 - model.rho_f / s.density)
     script = input_script(
-        kn=model.kn, kt=model.kt, gamma=model.gamma, mu=model.mu, dt=model.dt,
-        skin=model.skin, gravity=gravity, amplitude=amplitude, frequency=frequency,
-        warmup=warmup, steps=steps,
+        kn=float(model.kn), kt=float(model.kt), gamma=float(model.gamma), mu=float(model.mu),
+        dt=float(model.dt), skin=float(model.skin), gravity=float(gravity),
+        amplitude=float(amplitude), frequency=float(frequency), warmup=warmup, steps=steps,
     )  # fmt: skip
     height = float(np.max(s.z[: s.n_mobile] + s.r[: s.n_mobile])) * 1.5
     with tempfile.TemporaryDirectory(prefix="liqsim-peer-") as tmp:
@@ -156,7 +155,7 @@ def run_lammps(model, ranks: int, steps: int, warmup: int, amplitude: float, fre
         (d / "in.bench").write_text(script)
         cmd = [lmp, "-in", "in.bench", "-log", "none", "-screen", "lammps.out"]
         if ranks > 1:
-            cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks), *cmd]
+            cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks), *cmd]
         env = {**os.environ, "OMP_NUM_THREADS": "1"}
         proc = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True)
         out = (d / "lammps.out").read_text() if (d / "lammps.out").is_file() else ""

@@ -5,10 +5,11 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from numba import njit
 
 from liqsim.fluid import transfer
 from liqsim.fluid.grid import FluidGrid
-from liqsim.fluid.permeability import kozeny_carman
+from liqsim.fluid.permeability import kozeny_carman_field
 from liqsim.fluid.pressure import PressureSolver, pressure_gradient, solid_flux_source
 
 # the pressure matrix (storage βφA and face transmissibilities from κ) is rebuilt and
@@ -238,7 +239,7 @@ class FluidCoupling:
         self.solid_velocity_z = nodal[2].reshape(shape).copy()
         self.mean_square_radius = nodal[3].reshape(shape).copy()
         t1 = time.perf_counter()
-        kappa = kozeny_carman(self.porosity, self.mean_square_radius, self.alpha)
+        kappa = kozeny_carman_field(self.porosity, self.mean_square_radius, self.alpha)
         if self._coefficients_moved(kappa):
             self.permeability = kappa
             self.coefficient_porosity = self.porosity.copy()
@@ -264,11 +265,9 @@ class FluidCoupling:
         if self._coefficient_alpha != self.alpha or self.coefficient_tolerance <= 0.0:
             return True
         tol = self.coefficient_tolerance
-        return bool(
-            np.max(np.abs(kappa - self.permeability) - tol * self.permeability) > 0.0
-            or np.max(np.abs(self.porosity - self.coefficient_porosity)
-                      - tol * self.coefficient_porosity) > 0.0
-        )  # fmt: skip
+        return _outside_band(kappa, self.permeability, tol) or _outside_band(
+            self.porosity, self.coefficient_porosity, tol
+        )
 
     # grid -> grain ---------------------------------------------------------------------
     def seepage_forces(
@@ -396,6 +395,17 @@ def _wall_in_average(
     ux[has] = (mom_x[has] + wall_ux * (solid[has] - solid_mobile[has])) / solid[has]
     uz[has] = mom_z[has] / solid[has]
     return ux, uz
+
+
+@njit(cache=True)
+def _outside_band(new, used, tol):
+    """Whether some |new − used| > tol · used (2-D arrays of one shape)."""
+    a = new.ravel()
+    b = used.ravel()
+    for i in range(a.shape[0]):
+        if abs(a[i] - b[i]) > tol * b[i]:
+            return True
+    return False
 
 
 def _velocity(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 
 def kozeny_carman(
@@ -28,3 +29,23 @@ def kozeny_carman(
     if np.any(phi <= 0.0) or np.any(phi >= 1.0):
         raise ValueError("kozeny_carman: porosity must lie strictly between 0 and 1")
     return alpha * np.asarray(mean_square_radius, dtype=np.float64) * phi**3 / (1.0 - phi) ** 2
+
+
+@njit(cache=True)
+def kozeny_carman_field(porosity: np.ndarray, mean_square_radius: np.ndarray, alpha: float):
+    """`kozeny_carman` on a nodal field as one loop (the coupled model calls it at every
+    fluid update; the vectorised form's temporaries cost more than the arithmetic).
+
+    Same formula; results may differ from `kozeny_carman`'s in the last bit (NumPy may
+    evaluate φ³ with a vectorised pow).
+    """
+    phi = porosity.ravel()
+    r2 = mean_square_radius.ravel()
+    out = np.empty(phi.shape[0])
+    for i in range(phi.shape[0]):
+        p = phi[i]
+        if not 0.0 < p < 1.0:
+            raise ValueError("kozeny_carman: porosity must lie strictly between 0 and 1")
+        q = 1.0 - p
+        out[i] = alpha * r2[i] * (p * p * p) / (q * q)
+    return out.reshape(porosity.shape)

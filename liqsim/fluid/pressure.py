@@ -22,11 +22,16 @@ from collections.abc import Callable
 
 import numpy as np
 import scipy.sparse as sp
-from numba import njit
 
 from liqsim.errors import LiqsimError
 from liqsim.fluid.grid import FluidGrid
-from liqsim.fluid.solvers import LinearSolver, UnknownNameError, make_solver
+from liqsim.fluid.pressure_kernels import (
+    _backward_euler_step,
+    _net_inflow,
+    _pressure_gradient,
+    _solid_flux_source,
+)
+from liqsim.fluid.solvers import BandedCholesky, LinearSolver, UnknownNameError, make_solver
 
 
 class UnstableTimeStepError(LiqsimError):
@@ -93,24 +98,6 @@ def net_inflow(pressure: np.ndarray, tx: np.ndarray, tz: np.ndarray) -> np.ndarr
     return q
 
 
-@njit(cache=True)
-def _net_inflow(p, tx, tz, q):
-    """`net_inflow` as one loop (the operations and their order of the vectorised form:
-    fx = T_x (P_{i+1} − P_i), q = fx_i − fx_{i−1} + fz_j − fz_{j−1})."""
-    nzn, nx = p.shape
-    for j in range(nzn):
-        for i in range(nx):
-            ir = i + 1 if i + 1 < nx else 0
-            il = i - 1 if i > 0 else nx - 1
-            il_r = i  # right neighbour of il
-            v = tx[j, i] * (p[j, ir] - p[j, i]) - tx[j, il] * (p[j, il_r] - p[j, il])
-            if j < nzn - 1:
-                v += tz[j, i] * (p[j + 1, i] - p[j, i])
-            if j > 0:
-                v -= tz[j - 1, i] * (p[j, i] - p[j - 1, i])
-            q[j, i] = v
-
-
 def solid_flux_source(grid: FluidGrid, ux: np.ndarray, uz: np.ndarray) -> np.ndarray:
     """S_n = ∮ u_s·n dl over each control area (∫ ∇·u_s dA; m² s⁻¹ per unit thickness).
 
@@ -137,26 +124,6 @@ def solid_flux_source(grid: FluidGrid, ux: np.ndarray, uz: np.ndarray) -> np.nda
     return out
 
 
-@njit(cache=True)
-def _solid_flux_source(ux, uz, row_height, dx, s):
-    """`solid_flux_source` as one loop: x faces ½(u_i + u_{i+1}) h_j, z faces ½(u_j + u_{j+1}) dx
-    (the operations and their order of the vectorised form)."""
-    nzn, nx = ux.shape
-    for j in range(nzn):
-        h = row_height[j]
-        for i in range(nx):
-            ir = i + 1 if i + 1 < nx else 0
-            il = i - 1 if i > 0 else nx - 1
-            v = 0.5 * (ux[j, i] + ux[j, ir]) * h - 0.5 * (ux[j, il] + ux[j, i]) * h
-            if j < nzn - 1:
-                v += 0.5 * (uz[j, i] + uz[j + 1, i]) * dx
-            if j > 0:
-                v -= 0.5 * (uz[j - 1, i] + uz[j, i]) * dx
-            if j == nzn - 1:
-                v += uz[j, i] * dx
-            s[j, i] = v
-
-
 def pressure_gradient(grid: FluidGrid, pressure: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Nodal ∇P' by second-order differences, shape ``grid.shape`` each.
 
@@ -169,22 +136,6 @@ def pressure_gradient(grid: FluidGrid, pressure: np.ndarray) -> tuple[np.ndarray
     gz = np.empty_like(p)
     _pressure_gradient(p, grid.dx, grid.dz, gx, gz)
     return gx, gz
-
-
-@njit(cache=True)
-def _pressure_gradient(p, dx, dz, gx, gz):
-    nzn, nx = p.shape
-    for j in range(nzn):
-        for i in range(nx):
-            ir = i + 1 if i + 1 < nx else 0
-            il = i - 1 if i > 0 else nx - 1
-            gx[j, i] = (p[j, ir] - p[j, il]) / (2.0 * dx)
-            if j == 0:
-                gz[j, i] = 0.0
-            elif j < nzn - 1:
-                gz[j, i] = (p[j + 1, i] - p[j - 1, i]) / (2.0 * dz)
-            else:
-                gz[j, i] = (3.0 * p[j, i] - 4.0 * p[j - 1, i] + p[j - 2, i]) / (2.0 * dz)
 
 
 class MatrixPattern:
@@ -466,6 +417,9 @@ class PressureSolver:
         nzc = g.nz_cells
         p_old = np.asarray(pressure, dtype=np.float64).reshape(g.shape)
         s = np.zeros(g.shape) if source is None else np.asarray(source, dtype=np.float64)
+        fast = self._backward_euler_banded(p_old, dt, s, top_pressure)
+        if fast is not None:
+            return fast
         p_new = np.empty_like(p_old)
         p_new[-1] = top_pressure
         scheme = self.scheme
@@ -507,6 +461,35 @@ class PressureSolver:
         if theta < 1.0:
             inflow += (1.0 - theta) * net_inflow(p_old, tx, tz)
         self._record(inflow, s, storage, p_old, p_new, dt)
+        return p_new
+
+    def _backward_euler_banded(
+        self, p_old: np.ndarray, dt: float, s: np.ndarray, top: float | np.ndarray
+    ) -> np.ndarray | None:
+        """The backward-Euler step in one kernel when the band factor of its matrix is at
+        hand (the coupled model's usual update: same interval, reused coefficients); None
+        otherwise. The arithmetic is that of the general path, bit for bit."""
+        if (
+            self.scheme.theta != 1.0
+            or self.scheme.startup_remaining > 0
+            or not isinstance(self.linear_solver, BandedCholesky)
+            or not np.isscalar(top)
+        ):
+            return None
+        factor = self.linear_solver.current_factor(self._implicit_matrix(dt, 1.0))
+        if factor is None:
+            return None
+        storage, tx, tz = self._require()
+        p_old = np.ascontiguousarray(p_old)
+        s = np.ascontiguousarray(s)
+        p_new = np.empty_like(p_old)
+        change = np.empty_like(p_old)
+        outflow = np.empty(self.grid.nx)
+        _backward_euler_step(p_old, s, storage, tx, tz, dt, float(top), factor, p_new, change,
+                             outflow)  # fmt: skip
+        self.last_storage_change = change
+        self.last_source = s
+        self.last_outflow = outflow
         return p_new
 
     def _theta_solve(

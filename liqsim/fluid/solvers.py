@@ -95,14 +95,25 @@ class _CachedFactorization(LinearSolver):
         return (
             self._data is None
             or self._data.shape != matrix.data.shape
-            or not np.array_equal(self._indices, matrix.indices)
-            or not np.array_equal(self._data, matrix.data)
+            or self._indices.shape != matrix.indices.shape
+            or not _equal(self._indices, matrix.indices)
+            or not _equal(self._data, matrix.data)
         )
 
     def _remember(self, matrix: sp.csr_matrix) -> None:
         self._data = matrix.data.copy()
         self._indices = matrix.indices.copy()
         self.n_factorizations += 1
+
+
+@njit(cache=True)
+def _equal(a, b):
+    """Element-wise equality of two 1-D arrays of one length (`np.array_equal` without its
+    Python overhead, which cost more than a band solve at every fluid update)."""
+    for i in range(a.shape[0]):
+        if a[i] != b[i]:
+            return False
+    return True
 
 
 def _symmetric_lu(matrix: sp.csr_matrix) -> spla.SuperLU:
@@ -281,6 +292,14 @@ class BandedCholesky(_CachedFactorization):
         u = int(np.max(rows[lower] - cols[lower]))
         return np.flatnonzero(lower), rows[lower], rows[lower] - cols[lower], u
 
+    def current_factor(self, matrix: sp.csr_matrix) -> np.ndarray | None:
+        """The band factor of `matrix` if the last factorization was of these values, else
+        None (for a caller that solves with `band_cholesky_solve` itself; counts a solve)."""
+        if self._factor is None or self._stale(matrix):
+            return None
+        self.n_solves += 1
+        return self._factor
+
     def solve(
         self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
     ) -> np.ndarray:
@@ -288,7 +307,8 @@ class BandedCholesky(_CachedFactorization):
             if (
                 self._map is None
                 or self._indices is None
-                or not np.array_equal(self._indices, matrix.indices)
+                or self._indices.shape != matrix.indices.shape
+                or not _equal(self._indices, matrix.indices)
             ):
                 self._map = self._band_map(matrix)
             sel, band_row, band_off, u = self._map

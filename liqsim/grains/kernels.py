@@ -55,6 +55,8 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
             i += 1
         bounds[c] = i
     bounds[n_chunks] = n_mobile
+    if n_chunks == 1:  # no later chunk: no cross pairs
+        return bounds, np.empty(0, dtype=np.int64)
     cross = np.empty(nbr.shape[0], dtype=np.int64)
     q = 0
     for c in range(n_chunks):
@@ -370,9 +372,11 @@ def advance(
     if not threads:
         n_chunks = 1
     bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
-    cfx = np.zeros(nbr.shape[0])
-    cfz = np.zeros(nbr.shape[0])
-    ctq = np.zeros(nbr.shape[0])
+    # per-contact reactions on a later chunk's grains (none with one chunk)
+    n_c = nbr.shape[0] if n_chunks > 1 else 0
+    cfx = np.zeros(n_c)
+    cfz = np.zeros(n_c)
+    ctq = np.zeros(n_c)
     chunk_d2 = np.zeros(n_chunks)
     chunk_overlap = np.zeros(n_chunks)
     vpx = np.empty(n_total)
@@ -423,9 +427,10 @@ def advance(
             fn_store = np.zeros(nbr.shape[0])
             ft_store = np.zeros(nbr.shape[0])
             bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
-            cfx = np.zeros(nbr.shape[0])
-            cfz = np.zeros(nbr.shape[0])
-            ctq = np.zeros(nbr.shape[0])
+            n_c = nbr.shape[0] if n_chunks > 1 else 0
+            cfx = np.zeros(n_c)
+            cfz = np.zeros(n_c)
+            ctq = np.zeros(n_c)
             for i in range(n_mobile):
                 x_ref[i] = x[i]
                 z_ref[i] = z[i]
