@@ -7,6 +7,11 @@ from importlib.metadata import PackageNotFoundError, version
 # threads then spin-wait and steal the cores numba's threads need (scene A dpp ran 5x
 # slower, docs/performance.md). One BLAS thread costs the small solves nothing.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# numba's OpenMP threads wait at two barriers per DEM step. GNU OpenMP's default spins for
+# a long while before sleeping: on a shared machine a spinning thread holds the core its
+# partner needs, and 2 threads ran 10x slower than 1 at a load of 5 on 2 cores. A short
+# spin still catches the next step's work on an idle machine (docs/performance.md).
+os.environ.setdefault("GOMP_SPINCOUNT", "3000")
 
 try:
     __version__ = version("liqsim")
