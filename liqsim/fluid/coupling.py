@@ -16,7 +16,7 @@ from liqsim.fluid.pressure import PressureSolver, pressure_gradient, solid_flux_
 # refactorized only when some node's φ or κ has moved by more than this fraction from the
 # values it was built with; between refreshes every matrix entry is within this fraction
 # of the exact one (docs/performance.md, "Coefficient reuse")
-COEFFICIENT_TOLERANCE = 5.0e-3
+COEFFICIENT_TOLERANCE = 2.0e-3
 
 _STATE_FIELDS = (
     "pressure",
