@@ -28,11 +28,13 @@ def dphi_bound(n_layers: int) -> float:
     return float(stats.t.ppf(1.0 - 0.5e-4, n_layers - 1))
 
 
-def _scenario(height, rise_time, phi0, delta_phi, t_i, z0, seed, **extra) -> Scenario:
-    """A one-event scenario whose front needs about `rise_time` to reach the surface."""
+def _front_speeds(height, rise_time, phi0, delta_phi, z0) -> tuple[float, float]:
+    """u_front that crosses the layer in `rise_time`, and the u_szC mass balance ties to it."""
     u_front = (height - z0) / rise_time
-    u_terminal = u_front * delta_phi / (1.0 - phi0)
-    duration = t_i + 1.15 * rise_time + 0.5
+    return u_front, u_front * delta_phi / (1.0 - phi0)
+
+
+def _one_event(height, phi0, delta_phi, u_terminal, t_i, z0, duration, seed, **extra):
     return Scenario(
         height=height,
         phi0=phi0,
@@ -44,6 +46,13 @@ def _scenario(height, rise_time, phi0, delta_phi, t_i, z0, seed, **extra) -> Sce
         seed=seed,
         **extra,
     )
+
+
+def _scenario(height, rise_time, phi0, delta_phi, t_i, z0, seed, **extra) -> Scenario:
+    """A one-event scenario whose front needs about `rise_time` to reach the surface."""
+    _, u_terminal = _front_speeds(height, rise_time, phi0, delta_phi, z0)
+    duration = t_i + 1.15 * rise_time + 0.5
+    return _one_event(height, phi0, delta_phi, u_terminal, t_i, z0, duration, seed, **extra)
 
 
 @settings(
@@ -187,22 +196,12 @@ def realistic_scenario(
 ) -> Scenario:
     """One event whose front has risen `reach` of the way to the surface when it ends
     (reach < 1: the front stalls in the layer), with the real-layer features of `extra`."""
-    u_front = (height - z0) / rise_time
-    u_terminal = u_front * delta_phi / (1.0 - phi0)
+    u_front, u_terminal = _front_speeds(height, rise_time, phi0, delta_phi, z0)
     duration = t_i + reach * (height - z0) / (u_front + u_terminal)
-    return Scenario(
-        height=height,
-        phi0=phi0,
-        phi_c=phi0 - delta_phi,
-        u_terminal=u_terminal,
-        t_i=t_i,
-        z0=z0,
-        schedule=(sine_event(round(duration, 2)),),
-        seed=seed,
-        layer_offsets=0.015,
-        noise_time=1.0,
-        **extra,
-    )
+    return _one_event(
+        height, phi0, delta_phi, u_terminal, t_i, z0, duration, seed,
+        layer_offsets=0.015, noise_time=1.0, **extra,
+    )  # fmt: skip
 
 
 REALISTIC = {
