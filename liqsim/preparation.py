@@ -39,6 +39,7 @@ from liqsim.grains.state import GrainState
 from liqsim.grains.wall import make_wall
 from liqsim.model import Model
 from liqsim.output.packing_io import read_packing, write_packing
+from liqsim.scales import amplitude_for_gamma
 
 log = logging.getLogger(__name__)
 
@@ -151,7 +152,7 @@ def prepare_packing(
     gamma_max = 0.0
     if prep.gamma > 0 and prep.shake_time > 0:
         omega = 2 * math.pi * prep.frequency
-        amplitude = prep.gamma * GRAVITY / omega**2
+        amplitude = amplitude_for_gamma(prep.gamma, prep.frequency)
         say(f"shaking {prep.shake_time} s at Γ = {prep.gamma} (A = {amplitude:.3g} m)")
         model.set_event(
             ShakeEvent(waveform="sine", amplitude=amplitude, frequency=prep.frequency,

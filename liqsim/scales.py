@@ -136,6 +136,17 @@ def alpha_from_permeability(kappa0: float, mean_radius: float, phi0: float) -> f
     return kappa0 * (1.0 - phi0) ** 2 / (mean_radius**2 * phi0**3)
 
 
+def amplitude_for_gamma(gamma: float, frequency: float) -> float:
+    """Harmonic amplitude A with peak acceleration Γ g at f: A = Γ g / ω², ω = 2πf (§4)."""
+    omega = 2 * math.pi * frequency
+    return gamma * GRAVITY / omega**2
+
+
+def frequency_for_gamma(gamma: float, amplitude: float) -> float:
+    """Frequency f at which amplitude A reaches peak acceleration Γ g: f = sqrt(Γ g / A)/2π."""
+    return math.sqrt(gamma * GRAVITY / amplitude) / (2.0 * math.pi)
+
+
 def terminal_velocity(
     kappa0: float, viscosity: float, phi0: float, grain_density: float, fluid_density: float
 ) -> float:

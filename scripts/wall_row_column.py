@@ -22,7 +22,6 @@ Output: one markdown table row per amplitude on stdout (docs/coupling.md quotes 
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 import numpy as np
@@ -30,16 +29,16 @@ import xarray as xr
 
 from liqsim.config import build_spec
 from liqsim.fluid.coupling import FluidCoupling
+from liqsim.scales import frequency_for_gamma
 from liqsim.simulation import run
 
 GAMMA = 0.25
-G = 9.81
 LATE = 1.5  # s of shaking after which both columns are liquefied (rates fitted after it)
 
 
-def frequency(amplitude: float, gamma: float = GAMMA) -> float:
+def frequency(amplitude: float) -> float:
     """f such that Γ = A (2πf)²/g."""
-    return math.sqrt(gamma * G / amplitude) / (2.0 * math.pi)
+    return frequency_for_gamma(GAMMA, amplitude)
 
 
 def column_spec(

@@ -41,10 +41,10 @@ from liqsim.config import build_spec
 from liqsim.fluid import transfer
 from liqsim.fluid.coupling import FluidCoupling, _wall_in_average
 from liqsim.fluid.pressure import MatrixPattern, face_transmissibilities, solid_flux_source
+from liqsim.scales import frequency_for_gamma
 from liqsim.simulation import run
 
 GAMMA = 0.25
-G = 9.81
 SKIP = 0.25  # s of shaking left out (start-up)
 BLOCK = 100  # updates per block mean (≈ 4 ms: averages out the contact rattling, not the
 # slip, which follows the shaking period of 83–260 ms)
@@ -52,7 +52,7 @@ BLOCK = 100  # updates per block mean (≈ 4 ms: averages out the contact rattli
 
 def frequency(amplitude: float) -> float:
     """f such that Γ = A (2πf)²/g."""
-    return math.sqrt(GAMMA * G / amplitude) / (2.0 * math.pi)
+    return frequency_for_gamma(GAMMA, amplitude)
 
 
 VARIANTS = ("old", "fix", "x-only")
