@@ -4,6 +4,10 @@
 # (Gamma = 0.25), 10 s: long enough for the compaction front to reach the surface. The
 # sweep configs/sweep_speed_accuracy.yaml sets the fidelity knobs and the seed (the packing is
 # prepared at the papers' stiffness whatever the run's). Cost: ~25 min here at full stiffness.
+# The packing is sedimented at friction 0.3 (interior phi0 ~0.444, not the papers' 0.434):
+# docs/packing.md "What sets the compaction reserve" shows that this model's layer holds the
+# papers' compaction reserve (phi0 - phi_c ~0.005) and forms a front only at that density;
+# at phi0 = 0.434 no run forms a front, and the ladder has to measure whole front passages.
 name: scene-a-ladder
 seed: 1
 model: dem
@@ -13,7 +17,7 @@ grains:
 layer:
   width: 0.4
   height: 0.28
-  preparation: {shake_time: 0.53, gamma: 0.042, frequency: 12.0, relax_time: 0.13, softening: 1.0, dt_factor: 0.1}
+  preparation: {shake_time: 0.53, gamma: 0.042, frequency: 12.0, relax_time: 0.13, softening: 1.0, dt_factor: 0.1, deposition_friction: 0.3}
 contact: {kn: 1.0e+8, kt: 2.64e+8, damping: 2.16e+5, friction: 0.5}
 fluid:
   mode: dpp

@@ -9,14 +9,14 @@
 base: scene_a_ladder.yaml
 out_dir: ../runs/scene_a_packing_check
 cases:
-  f01_small: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
-  f01_large: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
+  f01_small: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
+  f01_large: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
   f02_small: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.2}
   f02_large: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.2, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
   f03_small: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.3}
   f03_large: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.3, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
-  f01_small_kn1: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0}
-  f01_large_kn1: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
+  f01_small_kn1: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0}
+  f01_large_kn1: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
   c05p2_small: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.5, layer.preparation.deposition_kn: 1.0e+8, layer.preparation.row_pitch: 2.0}
   c05p2_large: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.5, layer.preparation.deposition_kn: 1.0e+8, layer.preparation.row_pitch: 2.0, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
   c05p4_small: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.5, layer.preparation.deposition_kn: 1.0e+8, layer.preparation.row_pitch: 4.0}

@@ -8,27 +8,27 @@
 base: scene_a_ladder.yaml
 out_dir: ../runs/speed_accuracy
 cases:
-  kn1e-3_s1: {contact.softening: 1.0e-3, seed: 1}
+  reference_s1: {contact.softening: 1.0, seed: 1}
+  kn1e-1_s1: {contact.softening: 1.0e-1, seed: 1}
   kn1e-2_s1: {contact.softening: 1.0e-2, seed: 1}
+  kn1e-3_s1: {contact.softening: 1.0e-3, seed: 1}
   kn1e-3_dt02_s1: {contact.softening: 1.0e-3, time.dt_factor: 0.2, seed: 1}
   kn1e-3_upd10_s1: {contact.softening: 1.0e-3, fluid.update_interval: 10, seed: 1}
   kn1e-3_grid3_s1: {contact.softening: 1.0e-3, fluid.grid_spacing: 3.0, seed: 1}
-  kn1e-1_s1: {contact.softening: 1.0e-1, seed: 1}
-  kn1e-3_s2: {contact.softening: 1.0e-3, seed: 2}
+  kn1e-3_dt02_grid3_s1: {contact.softening: 1.0e-3, time.dt_factor: 0.2, fluid.grid_spacing: 3.0, seed: 1}
+  reference_s2: {contact.softening: 1.0, seed: 2}
+  kn1e-1_s2: {contact.softening: 1.0e-1, seed: 2}
   kn1e-2_s2: {contact.softening: 1.0e-2, seed: 2}
+  kn1e-3_s2: {contact.softening: 1.0e-3, seed: 2}
   kn1e-3_dt02_s2: {contact.softening: 1.0e-3, time.dt_factor: 0.2, seed: 2}
   kn1e-3_upd10_s2: {contact.softening: 1.0e-3, fluid.update_interval: 10, seed: 2}
   kn1e-3_grid3_s2: {contact.softening: 1.0e-3, fluid.grid_spacing: 3.0, seed: 2}
-  kn1e-1_s2: {contact.softening: 1.0e-1, seed: 2}
-  kn1e-3_s3: {contact.softening: 1.0e-3, seed: 3}
+  kn1e-3_dt02_grid3_s2: {contact.softening: 1.0e-3, time.dt_factor: 0.2, fluid.grid_spacing: 3.0, seed: 2}
+  reference_s3: {contact.softening: 1.0, seed: 3}
+  kn1e-1_s3: {contact.softening: 1.0e-1, seed: 3}
   kn1e-2_s3: {contact.softening: 1.0e-2, seed: 3}
+  kn1e-3_s3: {contact.softening: 1.0e-3, seed: 3}
   kn1e-3_dt02_s3: {contact.softening: 1.0e-3, time.dt_factor: 0.2, seed: 3}
   kn1e-3_upd10_s3: {contact.softening: 1.0e-3, fluid.update_interval: 10, seed: 3}
   kn1e-3_grid3_s3: {contact.softening: 1.0e-3, fluid.grid_spacing: 3.0, seed: 3}
-  kn1e-1_s3: {contact.softening: 1.0e-1, seed: 3}
-  kn1e-3_dt02_grid3_s1: {contact.softening: 1.0e-3, time.dt_factor: 0.2, fluid.grid_spacing: 3.0, seed: 1}
-  kn1e-3_dt02_grid3_s2: {contact.softening: 1.0e-3, time.dt_factor: 0.2, fluid.grid_spacing: 3.0, seed: 2}
   kn1e-3_dt02_grid3_s3: {contact.softening: 1.0e-3, time.dt_factor: 0.2, fluid.grid_spacing: 3.0, seed: 3}
-  reference_s1: {contact.softening: 1.0, seed: 1}
-  reference_s2: {contact.softening: 1.0, seed: 2}
-  reference_s3: {contact.softening: 1.0, seed: 3}
