@@ -34,6 +34,7 @@ from liqsim import __version__
 from liqsim.analysis import analyze, study
 from liqsim.analysis.figures import pressure_ratio_map, settling_map
 from liqsim.analysis.record import open_result, parse_config, record_from_dataset
+from liqsim.analysis.study import seed_stats
 from liqsim.config import build_spec
 from liqsim.errors import LiqsimError
 from liqsim.grains.deposition import SURFACE_SUBLAYERS, WALL_SUBLAYERS
@@ -209,15 +210,6 @@ def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
 
 
 # --- aggregation and formatting ---------------------------------------------------------------
-
-
-def seed_stats(values: list[float | None]) -> tuple[float | None, float | None, int]:
-    """Mean, sample standard deviation (None below two) and count of the finite values."""
-    v = [x for x in values if x is not None and math.isfinite(x)]
-    if not v:
-        return None, None, 0
-    std = float(np.std(v, ddof=1)) if len(v) > 1 else None
-    return float(np.mean(v)), std, len(v)
 
 
 NOT_APPLICABLE = "—"

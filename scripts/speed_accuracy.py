@@ -40,8 +40,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 SWEEP = ROOT / "configs" / "sweep_speed_accuracy.yaml"
@@ -88,12 +86,10 @@ def run_metrics(row: dict[str, Any]) -> dict[str, Any]:
 
 
 def seed_stats(values: list[float]) -> tuple[float, float, int]:
-    """(mean, sample standard deviation, n) of the finite values; std is NaN below 2."""
-    v = np.array([x for x in values if math.isfinite(x)], dtype=float)
-    if v.size == 0:
-        return math.nan, math.nan, 0
-    std = float(np.std(v, ddof=1)) if v.size > 1 else math.nan
-    return float(np.mean(v)), std, int(v.size)
+    """`liqsim.analysis.study.seed_stats` with NaN where a statistic is undefined."""
+    from liqsim.analysis.study import seed_stats as stats
+
+    return stats(values, missing=math.nan)
 
 
 @dataclass

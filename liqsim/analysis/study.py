@@ -27,6 +27,22 @@ WALL_SUBLAYERS = 2
 SURFACE_SUBLAYERS = 2
 
 
+def seed_stats(
+    values: list[float | None], missing: float | None = None
+) -> tuple[float | None, float | None, int]:
+    """Mean, sample standard deviation (ddof 1) and count of the finite values among seeds.
+
+    None and non-finite entries (a run without a front, a failed case) are left out. Where
+    a statistic is undefined (no value; the spread of a single value) it is ``missing``:
+    None for tables that print "—", ``math.nan`` for arithmetic that propagates it.
+    """
+    v = [float(x) for x in values if x is not None and math.isfinite(x)]
+    if not v:
+        return missing, missing, 0
+    std = float(np.std(v, ddof=1)) if len(v) > 1 else missing
+    return float(np.mean(v)), std, len(v)
+
+
 def surface_sublayer(z: np.ndarray, surface: np.ndarray | float) -> np.ndarray:
     """Index of the sub-layer that holds the surface (sub-layers of height dz from z[0] - dz/2)."""
     dz = float(np.median(np.diff(z))) if z.size > 1 else 1.0

@@ -148,6 +148,15 @@ def test_drained_relation_slope():
     assert rel.predicted.size == (time >= 0.5).sum() * 12  # sub-layers 1..12 (top < H0)
 
 
+def test_seed_stats_leaves_out_missing_runs_and_names_what_is_undefined():
+    # mean and sample spread of 1, 2, 3: 2 and 1 (ddof 1); None and NaN runs left out
+    assert study.seed_stats([1.0, None, 2.0, math.nan, 3.0]) == (2.0, 1.0, 3)
+    assert study.seed_stats([4.0]) == (4.0, None, 1)
+    assert study.seed_stats([None, math.inf]) == (None, None, 0)
+    mean, std, n = study.seed_stats([4.0], missing=math.nan)
+    assert mean == 4.0 and math.isnan(std) and n == 1
+
+
 def test_report_with_nothing_run_says_so(tmp_path):
     front = tmp_path / "runs" / "scene_a_front"
     front.mkdir(parents=True)
