@@ -38,16 +38,18 @@ def table(out_dir: Path) -> list[str]:
     """Markdown rows for every case of the sweep (missing results say so)."""
     rows = {r["id"]: r for r in csv.DictReader((out_dir / "summary.csv").open())}
     lines = [
-        "| case | deposition μ | row pitch | softening | A (mm) | interior φ0 | ⟨φ⟩ start → end "
-        "| settlement (mm) | max P'/σ0 | classification | front velocity (m/s) | Δφ | wall (s) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| case | deposition μ | row pitch | softening | γ (1/s) | A (mm) | interior φ0 "
+        "| ⟨φ⟩ start → end | settlement (mm) | max P'/σ0 | classification "
+        "| front velocity (m/s) | Δφ | wall (s) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for case in load_sweep(SWEEP).cases:
         spec, row = case.spec, rows.get(case.id, {})
         prep = spec.layer.preparation
         head = (
             f"| {case.id} | {prep.deposition_friction:g} | {prep.row_pitch:g} | "
-            f"{spec.contact.softening:g} | {1e3 * spec.shaking[0].amplitude:.3g} | "
+            f"{spec.contact.softening:g} | {spec.contact.damping:.3g} | "
+            f"{1e3 * spec.shaking[0].amplitude:.3g} | "
         )
         result = out_dir / f"{case.id}.nc"
         if row.get("status") != "ok" or not result.is_file():

@@ -1,7 +1,7 @@
 """Reproduce scene A of Ben-Zeev et al. 2020 and write docs/reproduction/scene_a.md.
 
 By default runs the three scene A sweeps with `liqsim sweep FILE --resume --workers N`
-(configs/sweep_scene_a_threshold.yaml, _stiffness.yaml, _front.yaml; the packings are
+(configs/sweep_scene_a_threshold.yaml, _stiffness.yaml, _reserve.yaml; the packings are
 prepared and cached by the sweep), then builds the report from the result files:
 
     python scripts/reproduce_scene_a.py [--workers N]      (or: make reproduce-scene-a)
@@ -46,13 +46,14 @@ REPO = Path(__file__).resolve().parents[1]
 SWEEPS = {
     "threshold": "configs/sweep_scene_a_threshold.yaml",
     "stiffness": "configs/sweep_scene_a_stiffness.yaml",
-    "front": "configs/sweep_scene_a_front.yaml",
+    "reserve": "configs/sweep_scene_a_reserve.yaml",
 }
 GAMMAS = (0.06, 0.08, 0.10, 0.125, 0.15, 0.20, 0.25)
 MODES = ("hpp", "dpp")
 RIGID = 0.01  # Δ⟨φ⟩/φ0 below this: rigid (issue 11, the paper's "no compaction")
 COMPACTION_WINDOW = 0.25  # s, time mean of Δ⟨φ⟩ at the end of shaking
 TRANSMISSION_WINDOW = 1.0  # s, last second of shaking
+FRONT_CASE = "dpp_g250_s1"  # the reserve sweep's 10 s front run
 FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory (issue 11)
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance (issue 11)
 DRAINED_TOLERANCE = 0.10  # drained-relation slope within 1 ± this
@@ -173,7 +174,8 @@ def failed_cases(summary: Path) -> dict[str, str]:
 def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
     """Every case of the three sweeps, measured where its result file is complete.
 
-    Returns the cases per sweep and the front run's dataset (None when it is not there).
+    Returns the cases per sweep and the front run's dataset (the reserve sweep's
+    `FRONT_CASE`; None when it is not there).
     """
     out: dict[str, list[CaseResult]] = {}
     front_ds = None
@@ -191,7 +193,7 @@ def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
                 try:
                     res.metrics, res.series, ds = measure(path)
                     res.status = "ok"
-                    if name == "front":
+                    if name == "reserve" and case.id == FRONT_CASE:
                         front_ds = ds
                 except (LiqsimError, KeyError, ValueError, OSError) as exc:
                     res.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
@@ -479,18 +481,64 @@ def rate_section(threshold: list[CaseResult]) -> list[str]:
     ]
 
 
+def reserve_section(cases: list[CaseResult]) -> list[str]:
+    """The reserve-matched packing's cases beside the paper's state at their Γ."""
+    rows = []
+    for c in cases:
+        st = c.settings
+        g = st.get("gamma")
+        paper = expected(g) if g is not None else None
+        dpp = st.get("mode") == "dpp"
+        if paper == "compacts" and dpp:
+            paper_text = "compacts, liquefies (P'/σ0 ≈ 1)"
+        else:
+            paper_text = {"rigid": "rigid, transmission ≈ 1", "compacts": "compacts"}.get(
+                paper or "", "—"
+            )
+        head = [c.id, str(st.get("mode")), fmt(g, "g"), fmt(st.get("amplitude"), ".3g", 1e3),
+                fmt(st.get("duration"), "g"), fmt(st.get("softening"), "g")]  # fmt: skip
+        if not c.ok:
+            rows.append(head + [c.status, "", "", "", "", paper_text, ""])
+            continue
+        classification = NOT_APPLICABLE
+        try:
+            ds = open_result(c.path)
+            try:  # in memory: the report does not write into result files
+                classification = str(analyze(ds).summary.get("classification"))
+            finally:
+                ds.close()
+        except LiqsimError as exc:
+            classification = f"analysis failed ({str(exc)[:60]})"
+        measured = state(c.get("relative"))
+        p_mid = c.get("p_mid")
+        mark = verdict(measured, paper)
+        if paper == "compacts" and dpp and p_mid is not None:
+            mark += " / " + ("liquefied ✓" if p_mid >= 0.9 else "not liquefied ✗")
+        na = NOT_APPLICABLE
+        rows.append(
+            head
+            + [
+                fmt(c.get("phi0"), ".4f", empty=na),
+                fmt(c.get("relative"), ".3g", 100, empty=na),
+                fmt(c.get("transmission"), ".3f", empty=na),
+                fmt(p_mid, ".3g", empty=na) if dpp else na,
+                classification,
+                paper_text,
+                mark,
+            ]
+        )
+    header = ["case", "mode", "Γ", "A (mm)", "shaken (s)", "softening", "φ0",
+              "Δ⟨φ⟩/φ0 (%)", "transmission", "max P'/σ0 mid", "classification",
+              "paper", "verdict"]  # fmt: skip
+    return table(header, rows)
+
+
 def front_section(front: list[CaseResult], ds: Any, out_dir: Path) -> list[str]:
     """Maps, drained relation, front velocity and Δφ of the 10 s dpp run (its figures too)."""
-    case = front[0] if front else None
+    case = next((c for c in front if c.id == FRONT_CASE), None)
     if case is None or not case.ok or ds is None:
         status = case.status if case is not None else NOT_RUN
-        return [
-            f"The front run `{case.id if case else 'dpp_g250_s1'}`: **{status}** (no maps). "
-            "At the papers' φ0 the 3 s runs at Γ = 0.25 above form no front: the layer has "
-            'only ~0.002 of compaction in reserve (docs/packing.md, "What sets the '
-            'compaction reserve"), so the front run waits for a packing that has the '
-            "papers' reserve."
-        ]
+        return [f"The front run `{FRONT_CASE}`: **{status}** (no maps)."]
     try:
         analysis = analyze(ds)
     except LiqsimError as exc:
@@ -824,7 +872,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     has_thr = threshold_figure(thr, out_dir / FIGURES[0])
     has_comp = compaction_figure(thr, out_dir / FIGURES[1])
     has_rate = rate_figure(thr, out_dir / FIGURES[4])
-    front = front_section(groups["front"], front_ds, out_dir)
+    front = front_section(groups["reserve"], front_ds, out_dir)
     costs, totals = cost_section(groups)
     when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     lines = [
@@ -900,7 +948,19 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *rate_section(thr),
         "",
         *([f"![dpp initial rate and P'/σ0 against Γ]({FIGURES[4]})", ""] if has_rate else []),
-        "## The compaction front (10 s, dpp, Γ = 0.25)",
+        "## At the papers' compaction reserve (φ0 ≈ 0.444)",
+        "",
+        "The runs above start from packings at the papers' φ0 = 0.434 and find almost no "
+        "compaction in reserve at Γ = 0.25 (Δ⟨φ⟩ ≈ 0.002, no front). docs/packing.md "
+        '("What sets the compaction reserve") shows why: this model\'s shaken layer settles '
+        "at ⟨φ⟩ ≈ 0.430–0.432, so the papers' reserve φ0 − φc ≈ 0.005 is found at "
+        "φ0 ≈ 0.444, a packing sedimented at friction 0.3 instead of 0.1. "
+        "`configs/sweep_scene_a_reserve.yaml` runs scene A (full width, seed 1, softening "
+        "1e-1) from that packing: does it keep the papers' other results?",
+        "",
+        *reserve_section(groups["reserve"]),
+        "",
+        "### The compaction front (10 s, dpp, Γ = 0.25)",
         "",
         *front,
         "",
@@ -939,7 +999,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--report-only", action="store_true", help="skip the sweeps")
     parser.add_argument("--runs-dir", type=Path, default=REPO / "runs",
                         help="folder holding scene_a_threshold/, scene_a_stiffness/, "
-                        "scene_a_front/ (default: <repo>/runs)")  # fmt: skip
+                        "scene_a_reserve/ (default: <repo>/runs)")  # fmt: skip
     parser.add_argument("--workers", type=int, default=1, help="sweep worker processes")
     parser.add_argument("--out", type=Path, default=REPO / "docs" / "reproduction",
                         help="report folder (default docs/reproduction)")  # fmt: skip

@@ -521,7 +521,11 @@ def markdown(
         "f = 12.006 Hz (Γ = 0.25), κ0 = 6.1e-11 m², 10 s of shaking (long enough for the "
         "compaction front to reach the surface), several seeds per setting, each seed its "
         "own packing prepared at the papers' stiffness (docs/packing.md), so the settings "
-        "differ only in the run's fidelity knobs.",
+        "differ only in the run's fidelity knobs. The packings are sedimented at friction "
+        "0.3 (interior φ0 ≈ 0.441, not the papers' 0.434): at the papers' φ0 this model's "
+        "layer has almost no compaction in reserve and forms no front, and at φ0 ≈ 0.44 it "
+        "holds the papers' reserve φ0 − φc ≈ 0.005 (docs/packing.md, \"What sets the "
+        'compaction reserve").',
         "",
         f"Cost: {n_runs} runs, {total / 3600:.2f} h of wall time in all (the time loops, "
         f"{threads} numba thread(s) a run, on a 2-core machine that other jobs shared: the "
@@ -630,10 +634,8 @@ def reading(
     runs = [r for s in settings.values() for r in s.runs.values()]
     if runs and not any(math.isfinite(r["front_velocity"]) for r in runs):
         out.append(
-            "- No run of any setting formed a front: at the papers' φ0 (0.432-0.434 here) this "
-            "layer has only ~0.002 of compaction in reserve at Γ = 0.25 and does not liquefy, "
-            'whatever the stiffness (docs/packing.md, "What sets the compaction reserve"). '
-            "The ladder needs a scene with a front passage before it can justify `fast`."
+            "- No run of any setting formed a front, so the ladder cannot justify `fast` yet "
+            "(front velocity and Δφ are its criteria)."
         )
     ref = settings.get(REFERENCE)
     if ref is None or ref.n == 0:

@@ -158,12 +158,12 @@ def test_seed_stats_leaves_out_missing_runs_and_names_what_is_undefined():
 
 
 def test_report_with_nothing_run_says_so(tmp_path):
-    front = tmp_path / "runs" / "scene_a_front"
+    front = tmp_path / "runs" / "scene_a_reserve"
     front.mkdir(parents=True)
     (front / "summary.csv").write_text("id,status,error\ndpp_g250_s1,failed,disk full\n")
     path = repro.build_report(tmp_path / "runs", tmp_path / "out", "test")
     text = path.read_text()
-    assert "Results present: 0 of 57 cases" in text
+    assert "Results present: 0 of 61 cases" in text
     assert "| 0.10 | not run | not run | not run |" in text
     assert "**failed (disk full)** (no maps)" in text
     assert "Verdict on softening 1e-2: incomplete" in text
@@ -178,9 +178,9 @@ def test_report_measures_the_file_it_names(tmp_path):
     target = runs / "scene_a_threshold" / "hpp_g100_s2.nc"
     ds.to_netcdf(target)
     (runs / "scene_a_threshold" / "hpp_g100_s3.nc").write_bytes(b"")  # a run in progress
-    (runs / "scene_a_front").mkdir()
+    (runs / "scene_a_reserve").mkdir()
     front = make_dataset(Scenario())  # dpp, a front rising from t = 0.5 s over 10 s
-    front.to_netcdf(runs / "scene_a_front" / "dpp_g250_s1.nc")
+    front.to_netcdf(runs / "scene_a_reserve" / "dpp_g250_s1.nc")
     text = repro.build_report(runs, tmp_path / "out", "test").read_text()
     summary = analyze_dataset(front)
     ratio = summary["front_velocity_ratio"]
@@ -188,11 +188,14 @@ def test_report_measures_the_file_it_names(tmp_path):
     assert f"| front_velocity / front_velocity_theory | {ratio:.3g} | ≈ 1 (0.8–1.25) | ✓ |" in text
     assert f"| Δφ / Δφ_balance | {summary['delta_phi_balance_ratio']:.3g} |" in text
     assert (tmp_path / "out" / "scene_a_front_maps.png").is_file()
+    # the reserve table names the analysis' classification of the same file
+    reserve = next(line for line in text.splitlines() if line.startswith("| dpp_g250_s1 | dpp |"))
+    assert f"| {summary['classification']} |" in reserve
     metrics, _, _ = repro.measure(target)
     row = next(line for line in text.splitlines() if line.startswith("| threshold | hpp_g100_s2 |"))
     assert f"| {metrics['transmission']:.3f} |" in row
     assert f"| {100 * metrics['relative']:.3g} |" in row
-    assert "Results present: 2 of 57 cases" in text
+    assert "Results present: 2 of 61 cases" in text
     rel, tr = 100 * metrics["relative"], metrics["transmission"]
     hpp = f"| 0.10 | {rel:.3g} (1 of 3) | {tr:.3f} (1 of 3) | rigid ✓ |"
     assert hpp in text
@@ -223,7 +226,7 @@ def test_the_command_runs_the_three_sweeps_with_resume_then_reports(tmp_path, mo
             "--workers",
             "2",
         ]
-        for name in ("threshold", "stiffness", "front")
+        for name in ("threshold", "stiffness", "reserve")
     ]
     assert built and built[0][2] == "python scripts/reproduce_scene_a.py --workers 2"
     calls.clear()
