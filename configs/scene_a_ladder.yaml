@@ -4,10 +4,10 @@
 # (Gamma = 0.25), 10 s: long enough for the compaction front to reach the surface. The
 # sweep configs/sweep_speed_accuracy.yaml sets the fidelity knobs and the seed (the packing is
 # prepared at the papers' stiffness whatever the run's). Cost: ~25 min here at full stiffness.
-# The packing is sedimented at friction 0.3 (interior phi0 ~0.444, not the papers' 0.434):
-# docs/packing.md "What sets the compaction reserve" shows that this model's layer holds the
-# papers' compaction reserve (phi0 - phi_c ~0.005) and forms a front only at that density;
-# at phi0 = 0.434 no run forms a front, and the ladder has to measure whole front passages.
+# The packing is sedimented at friction 0.3 (interior phi0 ~0.441, not the papers' 0.434):
+# at the papers' phi0 this model's layer does not liquefy at Gamma = 0.25 and forms no front
+# (docs/packing.md "What sets the compaction reserve"), and the ladder has to measure whole
+# front passages.
 name: scene-a-ladder
 seed: 1
 model: dem

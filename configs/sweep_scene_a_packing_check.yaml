@@ -6,7 +6,8 @@
 # deposition friction 0.2 / 0.3, c05p2 / c05p4 = friction 0.5 at full stiffness from a
 # dilute cloud (row pitch 2 / 4 largest diameters), c03p2 = friction 0.3 from a cloud;
 # *_gm: the damping doubled (gamma on m rather than m_eff for equal grains, restitution ~0.25
-# instead of ~0.39, docs/physics.md §2), in the preparation and the run.
+# instead of ~0.39, docs/physics.md §2), in the preparation and the run; *_kt: tangential
+# stiffness k_t = 2/7 k_n (a common DEM choice) instead of the papers' 2.64 k_n.
 # Cost: ~1 min a case here at softening 1e-2, ~8 min at full stiffness, ~1-4 min a packing.
 base: scene_a_ladder.yaml
 out_dir: ../runs/scene_a_packing_check
@@ -27,3 +28,4 @@ cases:
   c03p2_large: {layer.width: 0.2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, layer.preparation.deposition_friction: 0.3, layer.preparation.deposition_kn: 1.0e+8, layer.preparation.row_pitch: 2.0, shaking.0.amplitude: 4.31e-3, shaking.0.frequency: 3.7965}
   f01_small_gm: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.damping: 4.32e+5}
   f03_small_gm: {layer.width: 0.2, layer.preparation.deposition_friction: 0.3, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.damping: 4.32e+5}
+  f01_small_kt: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.kt: 2.857e+7}

@@ -1,7 +1,7 @@
-# Scene A on the reserve-matched packing (docs/reproduction/scene_a.md, "At the papers'
-# reserve"; docs/packing.md "What sets the compaction reserve"): the full 0.8 m x 0.28 m layer
-# sedimented at friction 0.3 (interior phi0 ~0.444 instead of the papers' 0.434), where this
-# model holds the papers' compaction reserve phi0 - phi_c ~0.005. Does it keep the papers'
+# Scene A from a looser packing (docs/reproduction/scene_a.md, "From a packing that
+# liquefies"; docs/packing.md "What sets the compaction reserve"): the full 0.8 m x 0.28 m
+# layer sedimented at friction 0.3 (interior phi0 ~0.441 instead of the papers' 0.434), the
+# density from which this model's layer liquefies at Gamma = 0.25. Does it keep the papers'
 # other results: a front at Gamma = 0.25 rising at the theory's speed (10 s), rigid response
 # at Gamma = 0.10 in hpp and dpp, liquefaction at the large amplitude? Softening 1e-1 (dt 3.2x
 # the papers'); the ladder (docs/speed_accuracy.md) measures what 1e-1 does to a front. Seed 1.

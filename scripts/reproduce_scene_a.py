@@ -948,13 +948,12 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *rate_section(thr),
         "",
         *([f"![dpp initial rate and P'/σ0 against Γ]({FIGURES[4]})", ""] if has_rate else []),
-        "## At the papers' compaction reserve (φ0 ≈ 0.444)",
+        "## From a packing that liquefies (φ0 ≈ 0.441)",
         "",
-        "The runs above start from packings at the papers' φ0 = 0.434 and find almost no "
-        "compaction in reserve at Γ = 0.25 (Δ⟨φ⟩ ≈ 0.002, no front). docs/packing.md "
-        '("What sets the compaction reserve") shows why: this model\'s shaken layer settles '
-        "at ⟨φ⟩ ≈ 0.430–0.432, so the papers' reserve φ0 − φc ≈ 0.005 is found at "
-        "φ0 ≈ 0.444, a packing sedimented at friction 0.3 instead of 0.1. "
+        "The runs above start from packings at the papers' φ0 = 0.434 and, at Γ = 0.25, "
+        "compact by ~0.002 and stall without liquefying or forming a front. docs/packing.md "
+        '("What sets the compaction reserve") finds that this model\'s layer liquefies from '
+        "φ0 ≈ 0.44, a packing sedimented at friction 0.3 instead of 0.1. "
         "`configs/sweep_scene_a_reserve.yaml` runs scene A (full width, seed 1, softening "
         "1e-1) from that packing: does it keep the papers' other results?",
         "",

@@ -523,9 +523,8 @@ def markdown(
         "own packing prepared at the papers' stiffness (docs/packing.md), so the settings "
         "differ only in the run's fidelity knobs. The packings are sedimented at friction "
         "0.3 (interior φ0 ≈ 0.441, not the papers' 0.434): at the papers' φ0 this model's "
-        "layer has almost no compaction in reserve and forms no front, and at φ0 ≈ 0.44 it "
-        "holds the papers' reserve φ0 − φc ≈ 0.005 (docs/packing.md, \"What sets the "
-        'compaction reserve").',
+        "layer does not liquefy at Γ = 0.25 and forms no front, from φ0 ≈ 0.44 it does "
+        '(docs/packing.md, "What sets the compaction reserve").',
         "",
         f"Cost: {n_runs} runs, {total / 3600:.2f} h of wall time in all (the time loops, "
         f"{threads} numba thread(s) a run, on a 2-core machine that other jobs shared: the "
