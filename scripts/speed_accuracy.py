@@ -51,6 +51,7 @@ METRICS = {
     "t_e": "t_e",
     "settling_ratio": "settling ratio",
     "max_pressure_ratio": "max P'/σ0",
+    "settlement": "settlement",
 }
 # the metrics `fast` must keep within the tolerance
 KEY_METRICS = ("front_velocity", "delta_phi")
@@ -484,12 +485,13 @@ def error_cell(s: Setting, key: str) -> str:
     return f"**{text}**" if e["real"] else text
 
 
-def value_cell(s: Setting, key: str, fmt: str) -> str:
+def value_cell(s: Setting, key: str, fmt: str, scale: float = 1.0) -> str:
     mean, std, n = s.stats[key]
     if n == 0:
         return "missing" if s.n == 0 else "n/a"
     if key == "wall_seconds" and mean < 10:
         fmt = ".2g"
+    mean, std = scale * mean, scale * std
     return f"{format(mean, fmt)} ± {format(std, fmt)}" if math.isfinite(std) else format(mean, fmt)
 
 
@@ -539,8 +541,8 @@ def markdown(
         "`fluid.grid_spacing`.",
         "",
         "| setting | knobs | seeds | wall (s) | speed-up | front velocity | Δφ | t_e | "
-        "settling ratio | max P'/σ0 | classification |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "settling ratio | max P'/σ0 | settlement | classification |",
+        "|" + " --- |" * 12,
     ]
     for s in settings.values():
         agree = "" if s.classification_agrees in (None, True) else " (differs)"
@@ -555,8 +557,9 @@ def markdown(
         "",
         "Measured values (mean ± seed spread):",
         "",
-        "| setting | front velocity (mm/s) | Δφ | t_e (s) | settling ratio | max P'/σ0 |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| setting | front velocity (mm/s) | Δφ | t_e (s) | settling ratio | max P'/σ0 "
+        "| settlement (mm) |",
+        "|" + " --- |" * 7,
     ]
     for s in settings.values():
         fv = s.stats["front_velocity"]
@@ -568,7 +571,8 @@ def markdown(
         lines.append(
             f"| {s.name} | {fv_cell} | {value_cell(s, 'delta_phi', '.4f')} | "
             f"{value_cell(s, 't_e', '.3g')} | {value_cell(s, 'settling_ratio', '.3g')} | "
-            f"{value_cell(s, 'max_pressure_ratio', '.3g')} |"
+            f"{value_cell(s, 'max_pressure_ratio', '.3g')} | "
+            f"{value_cell(s, 'settlement', '.3g', 1e3)} |"
         )
     if missing:
         lines += ["", f"Missing (not finished when this was generated): {', '.join(missing)}."]
