@@ -47,6 +47,7 @@ REFERENCE = "reference"
 # metrics per run: summary key (settling_ratio = settling_velocity / u_terminal) -> label
 METRICS = {
     "front_velocity": "front velocity",
+    "passage_velocity": "passage velocity",
     "delta_phi": "Δφ",
     "t_e": "t_e",
     "settling_ratio": "settling ratio",
@@ -284,8 +285,27 @@ def read_rows(results: Path, case_ids: list[str]) -> tuple[list[dict[str, Any]],
         if row is None or not is_complete(path):
             missing.append(case_id)
             continue
-        rows.append({**row, "id": case_id})
+        rows.append({**row, "id": case_id, "passage_velocity": passage_velocity_of(path)})
     return rows, missing
+
+
+def passage_velocity_of(path: Path) -> float:
+    """The front's mean speed from 20% to 60% of the layer height
+    (`liqsim.analysis.study.passage_velocity`), analysed in memory; NaN without one."""
+    from liqsim.analysis import analyze
+    from liqsim.analysis.record import open_result
+    from liqsim.analysis.study import passage_velocity
+    from liqsim.errors import LiqsimError
+
+    ds = open_result(path)
+    try:
+        a = analyze(ds)
+        v = passage_velocity(a.record.time, a.front_height, float(a.record.surface_height[0]))
+    except LiqsimError:
+        v = None
+    finally:
+        ds.close()
+    return math.nan if v is None else v
 
 
 # --- outputs --------------------------------------------------------------------------------
@@ -535,14 +555,18 @@ def markdown(
         "Per metric: the error is the setting's mean over its seeds against the reference's "
         "mean, ± the setting's seed spread (sample standard deviation), both relative to the "
         "reference's mean. An error is **real** (bold) only when it exceeds the reference's "
-        "own relative seed spread (the reference row shows that spread). Settling ratio = "
+        "own relative seed spread (the reference row shows that spread). Front velocity: "
+        "`analyze`'s slope of the front's longest steady stretch [t_i, t_f] (docs/analysis.md "
+        "§2); passage velocity: 40% of the layer height over the time the front takes from "
+        "20% to 60% of it (`liqsim.analysis.study.passage_velocity`), a whole-passage measure "
+        "that no choice of fit window moves. Settling ratio = "
         "settling velocity / u_terminal. Knobs: s = `contact.softening`, dt_f = "
         "`time.dt_factor`, upd = `fluid.update_interval` (steps), dx/d = "
         "`fluid.grid_spacing`.",
         "",
-        "| setting | knobs | seeds | wall (s) | speed-up | front velocity | Δφ | t_e | "
-        "settling ratio | max P'/σ0 | settlement | classification |",
-        "|" + " --- |" * 12,
+        "| setting | knobs | seeds | wall (s) | speed-up | front velocity | passage velocity "
+        "| Δφ | t_e | settling ratio | max P'/σ0 | settlement | classification |",
+        "|" + " --- |" * 13,
     ]
     for s in settings.values():
         agree = "" if s.classification_agrees in (None, True) else " (differs)"
@@ -557,9 +581,9 @@ def markdown(
         "",
         "Measured values (mean ± seed spread):",
         "",
-        "| setting | front velocity (mm/s) | Δφ | t_e (s) | settling ratio | max P'/σ0 "
-        "| settlement (mm) |",
-        "|" + " --- |" * 7,
+        "| setting | front velocity (mm/s) | passage velocity (mm/s) | Δφ | t_e (s) "
+        "| settling ratio | max P'/σ0 | settlement (mm) |",
+        "|" + " --- |" * 8,
     ]
     for s in settings.values():
         fv = s.stats["front_velocity"]
@@ -569,7 +593,8 @@ def markdown(
              if fv[2] else "n/a")
         )  # fmt: skip
         lines.append(
-            f"| {s.name} | {fv_cell} | {value_cell(s, 'delta_phi', '.4f')} | "
+            f"| {s.name} | {fv_cell} | {value_cell(s, 'passage_velocity', '.3g', 1e3)} | "
+            f"{value_cell(s, 'delta_phi', '.4f')} | "
             f"{value_cell(s, 't_e', '.3g')} | {value_cell(s, 'settling_ratio', '.3g')} | "
             f"{value_cell(s, 'max_pressure_ratio', '.3g')} | "
             f"{value_cell(s, 'settlement', '.3g', 1e3)} |"

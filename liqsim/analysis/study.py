@@ -43,6 +43,38 @@ def seed_stats(
     return float(np.mean(v)), std, len(v)
 
 
+def passage_velocity(
+    time: np.ndarray,
+    z_front: np.ndarray,
+    h0: float,
+    lower: float = 0.2,
+    upper: float = 0.6,
+) -> float | None:
+    """Mean speed of the front across the lower middle of the layer (m/s), or None.
+
+    (upper − lower) h0 over the time from the front's last crossing of ``lower`` · h0 to its
+    first arrival at ``upper`` · h0 (NaN samples, where no front is detected, count as below
+    both). A measure of the whole passage that does not depend on where a straight-line fit
+    starts and ends, for a front that accelerates or slows on its way up (the analysis'
+    `front_velocity` is the slope of its longest steady stretch, docs/analysis.md §2).
+    The default levels stay clear of the wall, where the front is born, and of the upper
+    third, where the smoothed detection loses a front that nears the settling surface.
+    """
+    t = np.asarray(time, dtype=float)
+    z = np.asarray(z_front, dtype=float)
+    above_hi = np.nonzero(np.isfinite(z) & (z >= upper * h0))[0]
+    if above_hi.size == 0:
+        return None
+    k_hi = int(above_hi[0])
+    below_lo = np.nonzero(~(z[:k_hi] >= lower * h0))[0]  # NaN counts as below
+    if below_lo.size == 0:
+        return None
+    k_lo = int(below_lo[-1]) + 1  # first sample of the final crossing
+    if k_lo >= k_hi:
+        return None
+    return (upper - lower) * h0 / float(t[k_hi] - t[k_lo])
+
+
 def surface_sublayer(z: np.ndarray, surface: np.ndarray | float) -> np.ndarray:
     """Index of the sub-layer that holds the surface (sub-layers of height dz from z[0] - dz/2)."""
     dz = float(np.median(np.diff(z))) if z.size > 1 else 1.0

@@ -157,6 +157,22 @@ def test_seed_stats_leaves_out_missing_runs_and_names_what_is_undefined():
     assert mean == 4.0 and math.isnan(std) and n == 1
 
 
+def test_passage_velocity_from_the_last_crossing_of_the_lower_level():
+    t = np.linspace(0.0, 10.0, 1001)
+    z = np.full_like(t, np.nan)
+    # detected high at the start, dips, then rises at 0.03 m/s from t = 1 (z = 0.04 m)
+    z[:50] = 0.08
+    z[50:100] = 0.04
+    z[100:] = 0.04 + 0.03 * (t[100:] - 1.0)
+    h0 = 0.28
+    # crosses 0.2 h0 = 0.056 m at t = 1.53 and 0.6 h0 at 5.27 s: 0.03 m/s, not the 0.08 m
+    # detected before the dip
+    assert study.passage_velocity(t, z, h0) == pytest.approx(0.03, rel=5e-3)
+    assert study.passage_velocity(t, z, h0, 0.25, 0.75) == pytest.approx(0.03, rel=5e-3)
+    assert study.passage_velocity(t, np.minimum(z, 0.15), h0) is None  # never reaches 0.6 h0
+    assert study.passage_velocity(t, np.full_like(t, np.nan), h0) is None
+
+
 def test_report_with_nothing_run_says_so(tmp_path):
     front = tmp_path / "runs" / "scene_a_reserve"
     front.mkdir(parents=True)
