@@ -51,6 +51,11 @@ SWEEPS = {
 GAMMAS = (0.06, 0.08, 0.10, 0.125, 0.15, 0.20, 0.25)
 MODES = ("hpp", "dpp")
 RIGID = 0.01  # Δ⟨φ⟩/φ0 below this: rigid (issue 11, the paper's "no compaction")
+# the reserve table's rigid translation also needs the shear through (transmission at least
+# this) and, in dpp, no liquefaction (max P'/σ0 at mid-depth below this)
+RIGID_TRANSMISSION = 0.9
+RIGID_PRESSURE = 0.5
+PAPER_DELTA_PHI = 0.005  # 0.434 -> 0.429 (docs/physics.md §5)
 COMPACTION_WINDOW = 0.25  # s, time mean of Δ⟨φ⟩ at the end of shaking
 TRANSMISSION_WINDOW = 1.0  # s, last second of shaking
 FRONT_CASE = "dpp_g250_s1"  # the reserve sweep's 10 s front run
@@ -511,9 +516,19 @@ def reserve_section(cases: list[CaseResult]) -> list[str]:
             classification = f"analysis failed ({str(exc)[:60]})"
         measured = state(c.get("relative"))
         p_mid = c.get("p_mid")
+        transmission = c.get("transmission")
         mark = verdict(measured, paper)
         if paper == "compacts" and dpp and p_mid is not None:
             mark += " / " + ("liquefied ✓" if p_mid >= 0.9 else "not liquefied ✗")
+        if paper == "rigid" and measured == "rigid":
+            # rigid translation also means the shear passes and, in dpp, no pore pressure
+            why = []
+            if transmission is not None and transmission < RIGID_TRANSMISSION:
+                why.append(f"transmission {transmission:.2f}")
+            if dpp and p_mid is not None and p_mid >= RIGID_PRESSURE:
+                why.append(f"P'/σ0 {p_mid:.2f}")
+            if why:
+                mark = f"yields ✗ ({', '.join(why)})"
         na = NOT_APPLICABLE
         rows.append(
             head
@@ -602,7 +617,8 @@ def front_section(front: list[CaseResult], ds: Any, out_dir: Path) -> list[str]:
         ["front_velocity / front_velocity_theory", cell(ratio, ".3g"), "≈ 1 (0.8–1.25)",
          mark(ratio_ok)],
         ["Δφ = φ0 − φc across the front", cell(dphi, ".3g")
-         + ("" if err is None else f" ± {err:.2g}"), "", ""],
+         + ("" if err is None else f" ± {err:.2g}"), f"{PAPER_DELTA_PHI} ± 25% (0.434 → 0.429)",
+         mark(None if dphi is None else abs(dphi / PAPER_DELTA_PHI - 1) <= BALANCE_TOLERANCE)],
         ["Δφ_balance = (1 − φ0) s / rise over [t_i, t_f]", cell(balance, ".3g"), "", ""],
         ["Δφ / Δφ_balance", cell(b_ratio, ".3g"), "1 ± 0.25", mark(b_ok)],
         ["drained-relation slope u_sz against (κ0/η) ∂P'/∂z", cell(rel.slope, ".3f"), "≈ 1",
@@ -955,7 +971,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         '("What sets the compaction reserve") finds that this model\'s layer liquefies from '
         "φ0 ≈ 0.44, a packing sedimented at friction 0.3 instead of 0.1. "
         "`configs/sweep_scene_a_reserve.yaml` runs scene A (full width, seed 1, softening "
-        "1e-1) from that packing: does it keep the papers' other results?",
+        "1e-1) from that packing: does it keep the papers' other results? Rigid here also "
+        f"needs transmission ≥ {RIGID_TRANSMISSION} and, in dpp, max P'/σ0 < "
+        f"{RIGID_PRESSURE} (the papers' rigid translation without pore pressure).",
         "",
         *reserve_section(groups["reserve"]),
         "",
