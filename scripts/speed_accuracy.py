@@ -54,8 +54,11 @@ METRICS = {
     "max_pressure_ratio": "max P'/σ0",
     "settlement": "settlement",
 }
-# the metrics `fast` must keep within the tolerance
-KEY_METRICS = ("front_velocity", "delta_phi")
+# the metrics `fast` must keep within the tolerance: the front velocity by both estimators
+KEY_METRICS = ("front_velocity", "passage_velocity", "delta_phi")
+# knobs a preset may not fix: an update interval in steps is a per-scene number (τ/dt moves
+# with κ0 and the softening), so a setting that fixes one is measured but not a preset
+NOT_PORTABLE = {"fluid.update_interval": "auto"}
 _CASE = re.compile(r"^(?P<setting>.+)_s(?P<seed>\d+)$")
 
 
@@ -210,17 +213,24 @@ def qualifies_fast(s: Setting, tolerance: float) -> bool:
     return True
 
 
+def portable(s: Setting) -> bool:
+    """Whether a setting could be a preset: it leaves the `NOT_PORTABLE` knobs at their value."""
+    return all(s.knobs.get(k, v) == v for k, v in NOT_PORTABLE.items())
+
+
 def verdict(settings: dict[str, Setting], tolerance: float) -> tuple[str | None, str | None]:
     """(fast, explore) from the data: the cheapest qualifying setting (the reference when
     none does), and the cheapest complete setting cheaper than it with the reference's
-    classification on every seed. (None, None) while the reference is incomplete."""
+    classification on every seed, both among the `portable` settings. (None, None) while the
+    reference is incomplete."""
     ref = settings.get(REFERENCE)
     if ref is None or not ref.complete:
         return None, None
-    ok = [s for s in settings.values() if s.name != REFERENCE and qualifies_fast(s, tolerance)]
+    candidates = [s for s in settings.values() if s.name != REFERENCE and portable(s)]
+    ok = [s for s in candidates if qualifies_fast(s, tolerance)]
     fast = min(ok, key=lambda s: s.wall[0]) if ok else ref
     cheaper = [
-        s for s in settings.values()
+        s for s in candidates
         if s.complete and s.classification_agrees and s.wall[0] < fast.wall[0]
     ]  # fmt: skip
     explore = min(cheaper, key=lambda s: s.wall[0]) if cheaper else None
@@ -384,7 +394,7 @@ def chart(settings: dict[str, Setting], tolerance: float, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    keys = ("front_velocity", "delta_phi", "t_e", "settling_ratio")
+    keys = ("front_velocity", "passage_velocity", "delta_phi", "settlement")
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), sharex=True)
     ref = settings.get(REFERENCE)
     for ax, key in zip(axes.ravel(), keys, strict=True):
@@ -605,10 +615,11 @@ def markdown(
     lines += reading(settings, tolerance, front)
     lines += ["", "## Presets (`fidelity:`, liqsim/config/fidelity.py)", ""]
     lines.append(
-        f"`fast` must be the cheapest setting whose front velocity and Δφ errors stay within "
-        f"{100 * tolerance:.0f}% (or inside the reference's seed spread) and whose "
-        "classification equals the reference's on every seed; `explore` is cheaper still, "
-        "with its errors stated."
+        f"`fast` must be the cheapest setting whose front velocity (both estimators) and Δφ "
+        f"errors stay within {100 * tolerance:.0f}% (or inside the reference's seed spread) "
+        "and whose classification equals the reference's on every seed; `explore` is cheaper "
+        "still, with its errors stated. Neither may fix `fluid.update_interval` in steps "
+        "(τ/dt moves with κ0 and the softening, so a step count is a per-scene number)."
     )
     lines.append("")
     lines.append("| preset | knobs | ladder setting | speed-up | front velocity | Δφ | t_e |")
@@ -678,6 +689,10 @@ def reading(
             continue
         real = [f"{METRICS[k]} {_pct(e['mean'])}" for k, e in s.errors.items() if e["real"]]
         verdict = "qualifies for `fast`" if qualifies_fast(s, tolerance) else "does not qualify"
+        if verdict != "does not qualify" and not portable(s):
+            fixed = ", ".join(f"`{k}`" for k, v in NOT_PORTABLE.items() if s.knobs.get(k, v) != v)
+            verdict = (f"qualifies by its errors but is no preset (it fixes {fixed} in steps, "
+                       "a per-scene number)")  # fmt: skip
         why = []
         if not s.complete:
             why.append(f"only {s.n} of {s.expected} seeds")
@@ -694,7 +709,7 @@ def reading(
         out.append(
             f"- {s.name} ({_g(s.speedup, '.1f')}× faster): real errors: "
             f"{', '.join(real) if real else 'none'}; {verdict}"
-            + (f" ({'; '.join(why)})" if why and verdict != "qualifies for `fast`" else "")
+            + (f" ({'; '.join(why)})" if why and verdict == "does not qualify" else "")
             + "."
         )
     if front and "error" not in front:

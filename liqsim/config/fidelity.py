@@ -34,11 +34,13 @@ LEVELS = ("paper", "fast", "explore")
 DEFAULT_LEVEL = "paper"
 # the knobs a preset may set, as dotted spec keys (section.field)
 KNOBS = ("contact.softening", "time.dt_factor", "fluid.update_interval", "fluid.grid_spacing")
-# provisional until the ladder of docs/speed_accuracy.md is complete: `fast` is the previous
-# ladder's Pareto point; `explore` adds a coarser time step and pressure grid
+# from the ladder over whole front passages (docs/speed_accuracy.md, 3 seeds a setting):
+# `fast` = softening 1e-2 (8.5x, every error inside the reference's seed spread; 1e-3 slows
+# the front's passage by 19%, beyond it); `explore` = 1e-3 with a coarser time step and
+# pressure grid (26x; errors stated there)
 PRESETS: dict[str, dict[str, Any]] = {
     "paper": {},
-    "fast": {"contact.softening": 1.0e-3},
+    "fast": {"contact.softening": 1.0e-2},
     "explore": {"contact.softening": 1.0e-3, "time.dt_factor": 0.2, "fluid.grid_spacing": 3.0},
 }
 # `fast`: front velocity and Δφ within this relative error of the reference

@@ -61,7 +61,7 @@ def test_each_preset_sets_its_knobs_and_leaves_the_others_at_their_defaults(leve
 
 def test_the_provisional_presets_are_the_previous_ladder_points():
     assert fid.PRESETS["paper"] == {}
-    assert fid.PRESETS["fast"]["contact.softening"] == 1e-3
+    assert fid.PRESETS["fast"]["contact.softening"] == 1e-2
     assert fid.PRESETS["explore"]["time.dt_factor"] > 0.1
 
 
@@ -114,7 +114,7 @@ def test_set_overrides_the_preset_and_can_name_it(tmp_path):
     assert load_spec(path, ["contact.softening=0.01"]).contact.softening == 0.01
     # an override of another key of the section does not count as giving the knob
     spec = load_spec(path, ["contact.friction=0.3"])
-    assert spec.contact.friction == 0.3 and spec.contact.softening == 1e-3
+    assert spec.contact.friction == 0.3 and spec.contact.softening == 1e-2
     spec = load_spec(write(tmp_path, dict(BASE), "plain.yaml"), ["fidelity=explore"])
     assert knobs(spec)["time.dt_factor"] == fid.PRESETS["explore"]["time.dt_factor"]
     # --set time.dt_factor wins over the preset named by --set as well
@@ -135,7 +135,7 @@ def test_sweep_cases_resolve_the_preset_with_their_overrides(tmp_path):
         },
     }
     cases = {c.id: c.spec for c in load_sweep(write(tmp_path, sweep, "sweep.yaml")).cases}
-    assert cases["as_preset"].contact.softening == 1e-3
+    assert cases["as_preset"].contact.softening == 1e-2
     assert cases["stiffer"].contact.softening == 0.1
     assert cases["explore"].time.dt_factor == fid.PRESETS["explore"]["time.dt_factor"]
     assert knobs(cases["paper"]) == knobs(build_spec(dict(BASE)))
@@ -170,7 +170,7 @@ def test_no_guard_where_the_preset_is_safe_or_the_softening_is_given():
     assert spec.contact.softening == 1e-3 and fid.resolution(spec).guard is None
     # hpp: buoyancy only, no drag to resolve
     data = {**BASE, "fidelity": "fast", "fluid": {"mode": "hpp", "permeability": 3.1e-12}}
-    assert build_spec(data).contact.softening == 1e-3
+    assert build_spec(data).contact.softening == 1e-2
 
 
 # --- validate ------------------------------------------------------------------------------
@@ -212,7 +212,7 @@ def test_validate_prints_the_ladders_measured_errors(tmp_path, monkeypatch):
     assert "the ladder's reference (3 seeds); its seed spread:" in out.output
     assert "front velocity     ± 5.0%" in out.output
     # an entry written for other preset values is stale: not measured
-    data["presets"]["fast"]["preset"] = {"contact.softening": 1e-2}
+    data["presets"]["fast"]["preset"] = {"contact.softening": 1e-3}
     file.write_text(json.dumps(data))
     out = runner.invoke(app, ["validate", str(write(tmp_path, {**BASE, "fidelity": "fast"}))])
     assert "not measured" in out.output and "kn1e-3" not in out.output
@@ -221,7 +221,7 @@ def test_validate_prints_the_ladders_measured_errors(tmp_path, monkeypatch):
 def test_validate_says_when_the_guard_stiffened_the_preset(tmp_path):
     data = {**BASE, "fidelity": "fast", "fluid": {"mode": "dpp", "permeability": 3.1e-12}}
     out = runner.invoke(app, ["validate", str(write(tmp_path, data))])
-    assert out.exit_code == 0 and "guard: the preset's contact.softening 0.001" in out.output
+    assert out.exit_code == 0 and "guard: the preset's contact.softening 0.01" in out.output
 
 
 @pytest.mark.parametrize("route", ["yaml", "set"])
@@ -260,7 +260,8 @@ def _script():
 
 
 def _row(case_id, fv, dphi, wall, cls="full"):
-    return {"id": case_id, "status": "ok", "front_velocity": repr(fv), "delta_phi": repr(dphi),
+    return {"id": case_id, "status": "ok", "front_velocity": repr(fv),
+            "passage_velocity": repr(fv), "delta_phi": repr(dphi),
             "t_e": "5.0", "settling_velocity": "1e-4", "u_terminal": "5e-4",
             "max_pressure_ratio": "0.95", "classification": cls,
             "wall_seconds": repr(wall)}  # fmt: skip
@@ -315,6 +316,14 @@ def test_the_script_aggregates_a_synthetic_summary(tmp_path):
     assert [sa.qualifies_fast(settings[k], 0.1) for k in ("soft", "softer", "wrong", "short")] == [
         True, False, False, False]  # fmt: skip
     assert sa.verdict(settings, 0.1) == ("soft", "softer")
+    # a cheaper qualifying setting that fixes the update interval in steps is no preset
+    settings["wrong"].classification_agrees = True
+    settings["wrong"].knobs = {"fluid.update_interval": 10}
+    assert sa.qualifies_fast(settings["wrong"], 0.1) and not sa.portable(settings["wrong"])
+    assert sa.verdict(settings, 0.1) == ("soft", "softer")
+    settings["wrong"].knobs = {"fluid.update_interval": "auto"}
+    assert sa.verdict(settings, 0.1) == ("wrong", None)
+    settings["wrong"].classification_agrees = False
     # the outputs do not crash on the missing setting
     out = tmp_path / "docs"
     out.mkdir()
