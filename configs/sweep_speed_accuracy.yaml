@@ -5,7 +5,7 @@
 # 1e-3 dt_factor 0.2, update_interval 10 steps (~tau; auto is 5) and grid_spacing 3 d, and
 # dt_factor 0.2 with grid_spacing 3 together (`fidelity: explore`; `fast` is 1e-2).
 # Cost here (1 thread, measured 2026-12-15 with other jobs on the machine): reference
-# 24-29 min a case, 1e-1 ~8 min, 1e-2 ~3 min, 1e-3 rungs 1-1.5 min; 4.2 h for all 24.
+# 24-29 min a case, 1e-1 ~8 min, 1e-2 ~3 min, 1e-3 rungs 1-1.5 min; 2.2 h for all 24.
 base: scene_a_ladder.yaml
 out_dir: ../runs/speed_accuracy
 cases:
