@@ -15,6 +15,7 @@ from typer.testing import CliRunner
 
 from liqsim.analysis.report import run_report
 from liqsim.cli import app
+from liqsim.config.fidelity import PRESETS
 from liqsim.output.contract import contract_problems
 
 
@@ -126,7 +127,8 @@ def test_the_result_records_the_preset_and_its_knobs(tiny_result, tmp_path):
         assert ds.attrs["fidelity"] == "fast"
         stored = yaml.safe_load(ds.attrs["config"])
         assert stored["fidelity"] == "fast"
-        assert stored["contact"]["softening"] == 1.0e-3
+        soft = PRESETS["fast"]["contact.softening"]
+        assert stored["contact"]["softening"] == soft
         assert stored["layer"]["preparation"]["softening"] == 1.0
         assert ds.attrs["packing"] == paper.attrs["packing"]
-        assert ds.attrs["dt"] == pytest.approx(paper.attrs["dt"] / 1.0e-3**0.5, rel=1e-12)
+        assert ds.attrs["dt"] == pytest.approx(paper.attrs["dt"] / soft**0.5, rel=1e-12)
