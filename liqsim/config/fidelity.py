@@ -225,10 +225,12 @@ def measured_errors(path: str | Path | None = None) -> dict[str, Any]:
 # the metrics `validate` prints, in order, with their labels
 METRIC_LABELS = {
     "front_velocity": "front velocity",
+    "passage_velocity": "passage velocity",
     "delta_phi": "delta phi",
     "t_e": "t_e",
     "settling_ratio": "settling ratio",
     "max_pressure_ratio": "max P'/sigma0",
+    "settlement": "settlement",
 }
 
 
