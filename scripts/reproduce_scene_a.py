@@ -83,6 +83,10 @@ class CaseResult:
     status: str = NOT_RUN
     metrics: dict[str, Any] = field(default_factory=dict)
     series: dict[str, np.ndarray] = field(default_factory=dict)
+    # `analyze`'s result (reserve sweep only: its table and the front section read it), or
+    # why the analysis failed
+    analysis: Any = None
+    analysis_error: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -198,8 +202,13 @@ def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
                 try:
                     res.metrics, res.series, ds = measure(path)
                     res.status = "ok"
-                    if name == "reserve" and case.id == FRONT_CASE:
-                        front_ds = ds
+                    if name == "reserve":  # in memory: the report writes into no result file
+                        try:
+                            res.analysis = analyze(ds)
+                        except LiqsimError as exc:
+                            res.analysis_error = str(exc)
+                        if case.id == FRONT_CASE:
+                            front_ds = ds
                 except (LiqsimError, KeyError, ValueError, OSError) as exc:
                     res.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
             elif failures.get(case.id):
@@ -487,7 +496,7 @@ def rate_section(threshold: list[CaseResult]) -> list[str]:
 
 
 def reserve_section(cases: list[CaseResult]) -> list[str]:
-    """The reserve-matched packing's cases beside the paper's state at their Γ."""
+    """The looser packing's cases beside the paper's state at their Γ."""
     rows = []
     for c in cases:
         st = c.settings
@@ -505,15 +514,10 @@ def reserve_section(cases: list[CaseResult]) -> list[str]:
         if not c.ok:
             rows.append(head + [c.status, "", "", "", "", paper_text, ""])
             continue
-        classification = NOT_APPLICABLE
-        try:
-            ds = open_result(c.path)
-            try:  # in memory: the report does not write into result files
-                classification = str(analyze(ds).summary.get("classification"))
-            finally:
-                ds.close()
-        except LiqsimError as exc:
-            classification = f"analysis failed ({str(exc)[:60]})"
+        if c.analysis is not None:
+            classification = str(c.analysis.summary.get("classification"))
+        else:
+            classification = f"analysis failed ({(c.analysis_error or '')[:60]})"
         measured = state(c.get("relative"))
         p_mid = c.get("p_mid")
         transmission = c.get("transmission")
@@ -554,10 +558,9 @@ def front_section(front: list[CaseResult], ds: Any, out_dir: Path) -> list[str]:
     if case is None or not case.ok or ds is None:
         status = case.status if case is not None else NOT_RUN
         return [f"The front run `{FRONT_CASE}`: **{status}** (no maps)."]
-    try:
-        analysis = analyze(ds)
-    except LiqsimError as exc:
-        return [f"The front run `{case.id}`: **analysis failed** ({exc})."]
+    if case.analysis is None:
+        return [f"The front run `{case.id}`: **analysis failed** ({case.analysis_error})."]
+    analysis = case.analysis
     s = analysis.summary
     rec = analysis.record
     t0, t1 = shaking_span(ds)
