@@ -13,6 +13,11 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 # spin still catches the next step's work on an idle machine (docs/performance.md).
 os.environ.setdefault("GOMP_SPINCOUNT", "3000")
 
+# compiled kernels are cached per version of the source (liqsim/_kernel_cache.py)
+from liqsim import _kernel_cache  # noqa: E402
+
+_kernel_cache.configure()
+
 try:
     __version__ = version("liqsim")
 except PackageNotFoundError:  # running from a source tree that is not installed
