@@ -21,6 +21,7 @@ from liqsim.simulation import run
 
 AMPLITUDE = 4.31e-3
 FREQUENCY = 3.8  # Γ = A ω² / g = 0.25
+FRONT_STOP = 0.4  # `until: {front_height: ...}` as a fraction of H
 
 
 @pytest.fixture
@@ -74,16 +75,22 @@ def test_sine_rest_sine(tmp_path, one_thread):
 
 
 def test_until_front_height_stops_event(tmp_path, one_thread):
-    """A dpp column 16 cm high (~150 grains) stops its event when the front reaches H/2.
+    """A dpp column 16 cm high (~300 grains) stops its event when the front reaches 0.4 H.
 
     κ0 is 5x the scene-A 6.1e-11 m²: the front then rises 5x faster and the fluid is
-    coupled 5x less often, so the front reaches mid-depth after ~1.7 s instead of ~8 s.
+    coupled 5x less often, so the front is well up the column within ~1 s instead of ~5 s.
+    The trigger sits below the front detector's ceiling in so short a column: its 10 cm
+    depth window counts heights above the surface as not settling, so the detected front
+    tops out near 0.55 H. Measured (2026-12-15, seeds 1-3 at this width): 0.4 H reached at
+    0.46-1.12 s, 0.5 H at 1.03-1.67 s with a maximum of 0.54-0.56 H; at 10 cm width
+    (~150 grains) 2 of 4 seeds never reached 0.5 H. The old 10 cm, 0.5 H version passed or
+    failed with the last bits of the contact arithmetic.
     """
     cap = 4.0
     ds = _run(
         tmp_path,
         "until",
-        layer={"width": 0.1, "height": 0.16},
+        layer={"width": 0.2, "height": 0.16},
         fluid={"mode": "dpp", "permeability": 3.05e-10},
         shaking=[
             {
@@ -91,21 +98,22 @@ def test_until_front_height_stops_event(tmp_path, one_thread):
                 "amplitude": AMPLITUDE,
                 "frequency": FREQUENCY,
                 "duration": cap,
-                "until": {"front_height": 0.5},
+                "until": {"front_height": FRONT_STOP},
             }
         ],
     )
     assert ds.attrs["completed"] == 1
     t = ds.time.values
     height = ds.attrs["layer_height"]
-    assert t[-1] < cap - 0.5, "the event ran to its cap: the front never reached H/2"
+    assert t[-1] < cap - 0.5, "the event ran to its cap: the front never reached 0.4 H"
     # a one-element array attribute reads back as a scalar
     assert np.atleast_1d(ds.attrs["event_end"])[0] == pytest.approx(t[-1])
     h = front_height(t, ds.z.values, ds.u_sz.values, ds.attrs["u_terminal"])
-    assert h[-1] >= 0.5 * height
-    # the front rose to get there: it was well below H/2 half a second before the stop
-    early = t < t[-1] - 0.5
-    assert not np.any(h[early] >= 0.5 * height)
+    assert h[-1] >= FRONT_STOP * height
+    # and not earlier: below the trigger (or not yet detected) until the check before the
+    # stop (the condition is evaluated every 5 samples)
+    assert not np.any(h[:-5] >= FRONT_STOP * height)
+    assert t[-1] > 0.3  # the column took its time to compact (first detection ~0.4 s)
 
 
 def _write_at2(path, dt, acc_g):

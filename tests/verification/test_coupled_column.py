@@ -20,18 +20,31 @@ from liqsim.simulation import run
 GAMMA, A = 0.25, 4.31e-4
 
 
-@pytest.fixture(scope="module")
-def column(tmp_path_factory):
+def _run_column(folder, seed: int):
     freq = math.sqrt(GAMMA * 9.81 / A) / (2 * math.pi)
-    path = tmp_path_factory.mktemp("dpp") / "column.nc"
-    spec = build_spec(tiny_spec_dict(
+    path = folder / f"column_{seed}.nc"
+    spec = build_spec({**tiny_spec_dict(
         layer={"width": 0.2, "height": 0.1, "preparation": {"gamma": 0.12}},
         fluid={"mode": "dpp", "permeability": 6.1e-11},
         shaking=[{"waveform": "one_minus_cos", "amplitude": A, "frequency": freq,
                   "duration": 3.0}],
         output={"path": str(path), "interval": 0.01},
-    ))  # fmt: skip
+    ), "seed": seed})  # fmt: skip
     return xr.open_dataset(run(spec, quiet=True))
+
+
+@pytest.fixture(scope="module")
+def column(tmp_path_factory):
+    return _run_column(tmp_path_factory.mktemp("dpp"), 1)
+
+
+@pytest.fixture(scope="module")
+def columns(column, tmp_path_factory):
+    """Three realizations (seeds 1-3): whether ~200 grains reach P' ≈ σ0 within 3 s is a
+    matter of the realization (seed 1's packing peaks at P'/σ0 = 0.89 or 0.9 with the last
+    bits of the contact arithmetic; seeds 2-4 reach 0.98-1.01, measured 2026-12-15)."""
+    folder = tmp_path_factory.mktemp("dpp_seeds")
+    return [column, _run_column(folder, 2), _run_column(folder, 3)]
 
 
 def _interior(ds):
@@ -60,18 +73,25 @@ def test_drained_relation(column):
     assert ratio == pytest.approx(1.0, abs=0.15)
 
 
-def test_liquefied_zone_settles_at_terminal_velocity(column):
+def test_liquefied_zone_settles_at_terminal_velocity(columns):
     # liquefied: P' ≈ σ0, i.e. the 0.3 s running mean of P'/σ0 within 10% of 1, point by
-    # point in (time, depth); there the grains should settle at u_terminal
-    ds = column
-    ut = ds.attrs["u_terminal"]
-    w = ds.rolling(time=30, center=True).mean()
-    ratio = (w.pressure / ds.sigma0).values
-    liquefied = (ratio >= 0.9) & _interior(ds)[None, :]
-    assert liquefied.sum() >= 100, "the column did not liquefy"
-    settling = float(-w.u_sz.values[liquefied].mean())
-    print(f"liquefied samples {liquefied.sum()}, settling / u_terminal {settling / ut:.3f}")
-    assert settling == pytest.approx(ut, rel=0.15)
+    # point in (time, depth); there the grains should settle at u_terminal. Pooled over
+    # three realizations, of which at least two must liquefy.
+    settling, count, liquefying = 0.0, 0, 0
+    for ds in columns:
+        ut = ds.attrs["u_terminal"]
+        w = ds.rolling(time=30, center=True).mean()
+        ratio = (w.pressure / ds.sigma0).values
+        liquefied = (ratio >= 0.9) & _interior(ds)[None, :]
+        n = int(liquefied.sum())
+        if n:
+            settling += float(-w.u_sz.values[liquefied].sum()) / ut
+        count += n
+        liquefying += n >= 100
+        print(f"seed {ds.attrs.get('seed')}: {n} liquefied samples")
+    assert liquefying >= 2, "fewer than two of three columns liquefied"
+    print(f"liquefied samples {count}, settling / u_terminal {settling / count:.3f}")
+    assert settling / count == pytest.approx(1.0, rel=0.15)
 
 
 def test_pressures_bounded_and_attributes(column):
