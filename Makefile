@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: setup quickstart test test-slow lint format bench clean reproduce-scene-a
+.PHONY: setup quickstart test test-slow lint format bench clean reproduce-scene-a reproduce-scene-b
 
 $(BIN)/liqsim: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,12 @@ test-slow: setup
 WORKERS ?= 1
 reproduce-scene-a: setup
 	$(BIN)/python scripts/reproduce_scene_a.py --workers $(WORKERS) $(ARGS)
+
+# Scene B reproduction (docs/reproduction/scene_b.md): configs/sweep_scene_b.yaml at
+# `fidelity: fast` with --resume (~20-40 min a case, 20 cases; rerun to continue), then the
+# report and docs/reproduction/scene_b_summary.csv. ARGS=--report-only skips the sweep.
+reproduce-scene-b: setup
+	$(BIN)/python scripts/reproduce_scene_b.py --workers $(WORKERS) $(ARGS)
 
 lint: setup
 	$(BIN)/ruff check liqsim tests scripts

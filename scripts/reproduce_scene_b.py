@@ -1,0 +1,453 @@
+"""Reproduce scene B of Ben-Zeev et al. 2022 and write docs/reproduction/scene_b.md.
+
+By default runs `liqsim sweep configs/sweep_scene_b.yaml --resume --workers N` (20 cases at
+`fidelity: fast`, one packing shared by all, prepared and cached by the sweep), then builds
+the report from the result files:
+
+    python scripts/reproduce_scene_b.py [--workers N]      (or: make reproduce-scene-b)
+    python scripts/reproduce_scene_b.py --report-only [--runs-dir DIR]
+
+Every number of the report and of docs/reproduction/scene_b_summary.csv is computed here
+from the result files (`liqsim analyze` in memory; the files are not modified); a case
+whose file is missing or incomplete shows as "not run". A sweep this long is run over
+several sittings (`--resume`); the report states how many cases it holds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from liqsim import __version__
+from liqsim.analysis import analyze
+from liqsim.analysis.figures import settling_map
+from liqsim.analysis.record import open_result
+from liqsim.errors import LiqsimError
+from liqsim.front.calibration import fit_delta_phi
+from liqsim.sweep.results import is_complete
+from liqsim.sweep.spec import load_sweep
+
+REPO = Path(__file__).resolve().parents[1]
+SWEEP = "configs/sweep_scene_b.yaml"
+NOT_RUN = "not run"
+MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
+FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory, as for scene A
+BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance
+FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
+# columns of docs/reproduction/scene_b_summary.csv, from the analysis summary
+SUMMARY_KEYS = (
+    "classification",
+    "liquefied",
+    "delta_phi",
+    "delta_phi_error",
+    "delta_phi_balance",
+    "front_velocity",
+    "front_velocity_theory",
+    "t_i",
+    "t_f",
+    "t_e",
+    "phi0",
+    "phi_c",
+    "settlement",
+    "settling_velocity",
+    "u_terminal",
+    "max_pressure_ratio",
+    "gamma",
+    "pgv",
+    "energy_density",
+    "seismic_power",
+)
+
+
+@dataclass
+class Case:
+    """One sweep case: its shaking (from the sweep) and, once run, its numbers (from its file)."""
+
+    id: str
+    path: Path
+    amplitude: float
+    frequency: float
+    status: str = NOT_RUN
+    summary: dict[str, Any] = field(default_factory=dict)
+    wall_seconds: float | None = None
+    threads: int | None = None
+    grain_steps: float | None = None
+    fidelity: str = ""
+    analysis: Any = None
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def get(self, key: str) -> float | None:
+        v = self.summary.get(key) if self.ok else None
+        if isinstance(v, bool) or v is None:
+            return None
+        try:
+            v = float(v)
+        except (TypeError, ValueError):
+            return None
+        return v if math.isfinite(v) else None
+
+
+def _rel(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(REPO))
+    except ValueError:
+        return str(path)
+
+
+def collect(runs_dir: Path) -> list[Case]:
+    """Every case of the sweep, analysed where its result file is complete."""
+    sweep = load_sweep(REPO / SWEEP)
+    out = []
+    for c in sweep.cases:
+        spec = c.spec
+        shake = spec.shaking[0] if spec is not None else None
+        case = Case(
+            c.id,
+            runs_dir / sweep.out_dir.name / f"{c.id}.nc",
+            float(getattr(shake, "amplitude", math.nan)),
+            float(getattr(shake, "frequency", math.nan)),
+        )
+        if case.path.is_file() and not is_complete(case.path):
+            case.status = "running (file incomplete)"
+        elif case.path.is_file():
+            try:
+                ds = open_result(case.path)
+                case.analysis = analyze(ds)
+                case.summary = dict(case.analysis.summary)
+                case.wall_seconds = float(ds.attrs.get("wall_seconds", math.nan))
+                case.threads = int(ds.attrs.get("threads", 0)) or None
+                steps = float(ds.attrs.get("steps", math.nan))
+                case.grain_steps = steps * float(ds.attrs.get("n_grains", math.nan))
+                case.fidelity = str(ds.attrs.get("fidelity", ""))
+                case.status = "ok"
+            except (LiqsimError, KeyError, ValueError, OSError) as exc:
+                case.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
+        out.append(case)
+    return out
+
+
+def fmt(v: float | None, spec: str = ".3g", scale: float = 1.0) -> str:
+    return "–" if v is None else format(v * scale, spec)
+
+
+def write_summary(cases: list[Case], path: Path) -> None:
+    """docs/reproduction/scene_b_summary.csv: one row per case, the analysis' numbers."""
+    cols = ["id", "status", "amplitude", "frequency", *SUMMARY_KEYS, "wall_seconds", "threads"]
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for c in cases:
+            row: list[Any] = [c.id, c.status, f"{c.amplitude:.6g}", f"{c.frequency:.6g}"]
+            for k in SUMMARY_KEYS:
+                v = c.summary.get(k) if c.ok else None
+                row.append("" if v is None else (f"{v:.6g}" if isinstance(v, float) else v))
+            row += [fmt(c.wall_seconds, ".1f") if c.ok else "", c.threads or ""]
+            w.writerow(row)
+
+
+def _figure(nrows: int, ncols: int, height: float, width: float = 8.0):
+    fig = Figure(figsize=(width, height * nrows), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig, [fig.add_subplot(nrows, ncols, k + 1) for k in range(nrows * ncols)]
+
+
+def _power_fit(x: np.ndarray, y: np.ndarray):
+    ok = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
+    if ok.sum() < 3 or np.ptp(np.log(x[ok])) <= 0:
+        return None
+    return fit_delta_phi(x[ok], y[ok])
+
+
+def delta_phi_figure(cases: list[Case], path: Path) -> tuple[Any, Any]:
+    """Δφ against Sp and against e, log-log, with the fitted power laws."""
+    done = [c for c in cases if c.get("delta_phi") is not None and c.get("seismic_power")]
+    if len(done) < 2:
+        return None, None
+    sp = np.array([c.get("seismic_power") for c in done])
+    e = np.array([c.get("energy_density") for c in done])
+    dphi = np.array([c.get("delta_phi") for c in done])
+    err = np.array([c.get("delta_phi_error") or 0.0 for c in done])
+    fits = []
+    fig, axes = _figure(1, 2, 3.6, 9.0)
+    for ax, x, label in ((axes[0], sp, "seismic power Sp = e f (J m$^{-3}$ s$^{-1}$)"),
+                         (axes[1], e, "energy density e = ρs PGV²/4 (J m$^{-3}$)")):  # fmt: skip
+        ax.errorbar(x, dphi, yerr=err, fmt="o", ms=4, capsize=2, color="C0")
+        for c, xi, yi in zip(done, x, dphi, strict=True):
+            ax.annotate(c.id, (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        fit = _power_fit(x, dphi)
+        fits.append(fit)
+        if fit is not None:
+            xs = np.geomspace(x.min(), x.max(), 50)
+            law = f"Δφ = {fit.prefactor:.3g} x^{fit.exponent:.2f} (R² {fit.r2:.2f})"
+            ax.plot(xs, fit.prefactor * xs**fit.exponent, "r--", lw=1.2, label=law)
+            ax.legend(fontsize="small")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("Δφ = φ0 − φc")
+    fig.savefig(path, dpi=90)
+    return fits[0], fits[1]
+
+
+def front_figure(cases: list[Case], path: Path) -> bool:
+    """1/u_front against Δφ with the theory line 1/u_front = Δφ / ((1 − φ0) u_szC)."""
+    done = [c for c in cases if c.get("delta_phi") and c.get("front_velocity")]
+    if len(done) < 1:
+        return False
+    dphi = np.array([c.get("delta_phi") for c in done])
+    inv = 1.0 / np.array([c.get("front_velocity") for c in done])
+    phi0 = float(np.mean([c.get("phi0") for c in done]))
+    ut = float(np.mean([c.get("u_terminal") for c in done]))
+    fig, (ax,) = _figure(1, 1, 3.8, 6.0)
+    ax.plot(dphi, inv, "o", color="C0", label="DEM (analyze)")
+    for c, x, y in zip(done, dphi, inv, strict=True):
+        ax.annotate(c.id, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    xs = np.linspace(0.0, 1.2 * dphi.max(), 20)
+    ax.plot(xs, xs / ((1.0 - phi0) * ut), "r--",
+            label=f"theory, φ0 = {phi0:.4f}, u_szC = {ut * 1e3:.3f} mm/s")  # fmt: skip
+    ax.set_xlabel("Δφ = φ0 − φc")
+    ax.set_ylabel("1 / front velocity (s/m)")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize="small")
+    fig.savefig(path, dpi=90)
+    return True
+
+
+def map_figure(cases: list[Case], path: Path) -> str | None:
+    """The u_sz/u_szC depth-time map of MAP_CASE (or of the first case run)."""
+    case = next((c for c in cases if c.id == MAP_CASE and c.ok), None)
+    case = case or next((c for c in cases if c.ok), None)
+    if case is None:
+        return None
+    fig, (ax,) = _figure(1, 1, 4.0)
+    settling_map(case.analysis, ax)
+    ax.set_title(f"{case.id}: A = {case.amplitude * 100:.4g} cm, f = {case.frequency:g} Hz")
+    fig.savefig(path, dpi=90)
+    return case.id
+
+
+def table(header: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)] + [
+        "| " + " | ".join(r) + " |" for r in rows
+    ]
+
+
+def case_rows(cases: list[Case]) -> list[list[str]]:
+    rows = []
+    for c in cases:
+        ratio = None
+        if c.get("front_velocity") and c.get("front_velocity_theory"):
+            ratio = c.get("front_velocity") / c.get("front_velocity_theory")
+        bal = None
+        if c.get("delta_phi") and c.get("delta_phi_balance"):
+            bal = c.get("delta_phi") / c.get("delta_phi_balance")
+        settle = None
+        if c.get("settling_velocity") and c.get("u_terminal"):
+            settle = c.get("settling_velocity") / c.get("u_terminal")
+        rows.append([
+            c.id, f"{c.amplitude * 100:.4g}", f"{c.frequency:g}", fmt(c.get("gamma"), ".3f"),
+            fmt(c.get("seismic_power"), ".3g"),
+            str(c.summary.get("classification")) if c.ok else c.status,
+            fmt(c.get("delta_phi"), ".4f"), fmt(bal, ".2f"),
+            fmt(c.get("front_velocity"), ".1f", 1e3), fmt(ratio, ".2f"),
+            fmt(c.get("t_i"), ".2f"), fmt(c.get("t_e"), ".1f"), fmt(settle, ".2f"),
+            fmt(c.get("max_pressure_ratio"), ".2f"),
+            fmt(c.wall_seconds, ".1f", 1 / 60), str(c.threads or "–"),
+        ])  # fmt: skip
+    return rows
+
+
+def agreement(cases: list[Case]) -> list[str]:
+    done = [c for c in cases if c.ok]
+    if not done:
+        return ["No case has been run yet."]
+    liq = [c for c in done if c.summary.get("liquefied")]
+    ratios = [
+        c.get("front_velocity") / c.get("front_velocity_theory")
+        for c in done
+        if c.get("front_velocity") and c.get("front_velocity_theory")
+    ]
+    bal = [
+        c.get("delta_phi") / c.get("delta_phi_balance")
+        for c in done
+        if c.get("delta_phi") and c.get("delta_phi_balance")
+    ]
+    settle = [
+        c.get("settling_velocity") / c.get("u_terminal")
+        for c in done
+        if c.get("settling_velocity") and c.get("u_terminal")
+    ]
+    in_band = sum(FRONT_RATIO[0] <= r <= FRONT_RATIO[1] for r in ratios)
+    bal_ok = sum(abs(b - 1) <= BALANCE_TOLERANCE for b in bal)
+    lines = [
+        f"- **Liquefaction beyond the near field** (the paper: drained liquefaction at low "
+        f"PGA, far from the source): {len(liq)} of {len(done)} cases run are classified "
+        "liquefied "
+        f"(Γ {min(c.get('gamma') or 0 for c in done):.3f}–"
+        f"{max(c.get('gamma') or 0 for c in done):.3f}).",
+    ]
+    if ratios:
+        lines.append(
+            f"- **Front velocity against the theory** u_front = (1 − φ0)/(φ0 − φc) u_szC "
+            f"(docs/physics.md §4): front_velocity_ratio {min(ratios):.2f}–{max(ratios):.2f}, "
+            f"{in_band} of {len(ratios)} within {FRONT_RATIO[0]}–{FRONT_RATIO[1]}."
+        )
+    if bal:
+        lines.append(
+            f"- **Δφ against the mass balance** Δφ_balance = (1 − φc) s / rise: ratio "
+            f"{min(bal):.2f}–{max(bal):.2f}, {bal_ok} of {len(bal)} within ±25%."
+        )
+    if settle:
+        lines.append(
+            f"- **Settlement at u_szC** (the paper: linear settlement at ≈ u_szC): settling "
+            f"velocity / u_szC {min(settle):.2f}–{max(settle):.2f}."
+        )
+    return lines
+
+
+def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
+    started = time.perf_counter()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for name in FIGURES:
+        (out_dir / name).unlink(missing_ok=True)
+    cases = collect(runs_dir)
+    write_summary(cases, out_dir / "scene_b_summary.csv")
+    fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
+    has_front = front_figure(cases, out_dir / FIGURES[1])
+    map_case = map_figure(cases, out_dir / FIGURES[2])
+    done = [c for c in cases if c.ok]
+    wall = sum(c.wall_seconds or 0.0 for c in done)
+    gsteps = sum(c.grain_steps or 0.0 for c in done if c.grain_steps and c.grain_steps > 0)
+    fidelities = sorted({c.fidelity for c in done if c.fidelity})
+    when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    lines = [
+        '# Scene B reproduction (Ben-Zeev et al. 2022, "beyond the near field")',
+        "",
+        f"Generated by `{command}` on {when} with liqsim {__version__}, from the result files "
+        f"under `{_rel(runs_dir / 'scene_b')}/` (`{SWEEP}`). Do not edit by hand: every "
+        "number is computed from those files by `scripts/reproduce_scene_b.py`; the same "
+        "numbers per case are in `scene_b_summary.csv` beside this file.",
+        "",
+        f"Results present: {len(done)} of {len(cases)} cases; they cost {wall / 3600:.2f} h "
+        f"of wall time ({gsteps:.3g} grain-steps), "
+        f"{(wall / len(done) / 60) if done else 0:.1f} min a case on average. The sweep runs "
+        'over several sittings with `--resume`; a missing case reads "not run".',
+        "",
+        "Setup (docs/physics.md §5 B): 0.4 m × 1.44 m, ~6,000 grains, dpp, κ0 = 6.6e-11 m², "
+        "X = A(1 − cos ωt) for 20 s; the packing by the paper's protocol (sediment, shake "
+        "0.62 s at 12 Hz and A = 0.0431 cm, relax 0.13 s, water to the top), interior φ0 "
+        "= 0.433 against the paper's 0.4337. Settings: "
+        f"`fidelity: {', '.join(fidelities) or 'fast'}` (softening 1e-2; its errors against "
+        "the papers' stiffness on scene A are in docs/speed_accuracy.md).",
+        "",
+        "## Against the paper and the theory",
+        "",
+        *agreement(cases),
+        "",
+    ]
+    if fit_sp is not None:
+        lines += [
+            f"- **Δφ against seismic power**: Δφ = {fit_sp.prefactor:.3g} Sp^{fit_sp.exponent:.3f}"
+            f" (R² {fit_sp.r2:.2f}, {fit_sp.n_rows} cases, Sp {fit_sp.sp_min:.3g}–"
+            f"{fit_sp.sp_max:.3g} J m⁻³ s⁻¹); against energy density: Δφ = "
+            + (
+                f"{fit_e.prefactor:.3g} e^{fit_e.exponent:.3f} (R² {fit_e.r2:.2f})."
+                if fit_e is not None
+                else "too few cases."
+            )  # fmt: skip
+            + " The paper plots Δφ against both in log–log; the Sp law is the calibration "
+            "input of `model: front` (`front.calibration`, docs/front_model.md).",
+            "",
+        ]
+    if fit_sp is not None:
+        lines += [f"![Δφ against Sp and e]({FIGURES[0]})", ""]
+    if has_front:
+        lines += [f"![inverse front velocity against Δφ]({FIGURES[1]})", ""]
+    if map_case:
+        lines += [f"![settling map of {map_case}]({FIGURES[2]})", ""]
+    lines += [
+        "## Per case",
+        "",
+        "A in cm, f in Hz, Sp in J m⁻³ s⁻¹, front velocity in mm/s, t_i and t_e in s, wall in "
+        "minutes. bal = Δφ / Δφ_balance; ratio = front velocity / theory; settle = settling "
+        "velocity / u_szC. Definitions: docs/analysis.md.",
+        "",
+        *table(
+            [
+                "case",
+                "A",
+                "f",
+                "Γ",
+                "Sp",
+                "class",
+                "Δφ",
+                "bal",
+                "u_front",
+                "ratio",
+                "t_i",
+                "t_e",
+                "settle",
+                "max P'/σ0",
+                "wall",
+                "threads",
+            ],
+            case_rows(cases),
+        ),  # fmt: skip
+        "",
+        f"Report built in {time.perf_counter() - started:.1f} s.",
+        "",
+    ]
+    path = out_dir / "scene_b.md"
+    path.write_text("\n".join(lines), encoding="utf-8")
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--report-only", action="store_true", help="skip the sweep")
+    parser.add_argument("--runs-dir", type=Path, default=REPO / "runs",
+                        help="folder holding scene_b/ (default: <repo>/runs)")  # fmt: skip
+    parser.add_argument("--workers", type=int, default=1, help="sweep worker processes")
+    parser.add_argument("--out", type=Path, default=REPO / "docs" / "reproduction",
+                        help="report folder (default docs/reproduction)")  # fmt: skip
+    args = parser.parse_args(argv)
+    if args.workers < 1:
+        print(f"--workers must be at least 1, got {args.workers}.", file=sys.stderr)
+        return 2
+    if not args.report_only:
+        cmd = [sys.executable, "-m", "liqsim", "sweep", SWEEP, "--resume",
+               "--workers", str(args.workers)]  # fmt: skip
+        print("+", " ".join(cmd[2:]), flush=True)
+        done = subprocess.run(cmd, cwd=REPO, check=False)
+        if done.returncode != 0:
+            print(f"(the sweep exited {done.returncode}; the report shows what it left)")
+    shown = ["python", "scripts/reproduce_scene_b.py"]
+    if args.report_only:
+        shown.append("--report-only")
+    if args.runs_dir.resolve() != (REPO / "runs").resolve():
+        shown += ["--runs-dir", _rel(args.runs_dir)]
+    if args.workers != 1 and not args.report_only:
+        shown += ["--workers", str(args.workers)]
+    path = build_report(args.runs_dir.resolve(), args.out.resolve(), " ".join(shown))
+    print(f"wrote {_rel(path)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

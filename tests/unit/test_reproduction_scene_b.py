@@ -1,0 +1,76 @@
+"""The scene B report builder (scripts/reproduce_scene_b.py) on missing and synthetic files."""
+
+from __future__ import annotations
+
+import csv
+import sys
+from pathlib import Path
+
+from synthetic import Scenario, make_dataset
+
+from liqsim.analysis import analyze_dataset
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+import reproduce_scene_b as repro  # noqa: E402
+
+
+def _rows(path: Path) -> dict[str, dict[str, str]]:
+    with path.open(newline="") as fh:
+        return {r["id"]: r for r in csv.DictReader(fh)}
+
+
+def test_report_with_nothing_run_says_so(tmp_path):
+    path = repro.build_report(tmp_path / "runs", tmp_path / "out", "test")
+    text = path.read_text()
+    assert "Results present: 0 of 20 cases" in text
+    assert "No case has been run yet." in text
+    rows = _rows(tmp_path / "out" / "scene_b_summary.csv")
+    assert len(rows) == 20 and {r["status"] for r in rows.values()} == {"not run"}
+    assert rows["s7"]["amplitude"] == "0.00431" and rows["s7"]["frequency"] == "2.41"
+    assert not list((tmp_path / "out").glob("*.png"))
+
+
+def test_report_and_summary_carry_the_analysis_of_the_file(tmp_path):
+    runs = tmp_path / "runs" / "scene_b"
+    runs.mkdir(parents=True)
+    ds = make_dataset(Scenario())  # dpp, a front rising from t = 0.5 s over 10 s
+    ds.to_netcdf(runs / "s3.nc")
+    (runs / "s4.nc").write_bytes(b"")  # a run in progress
+    text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
+    summary = analyze_dataset(ds)
+    assert "Results present: 1 of 20 cases" in text
+    row = next(line for line in text.splitlines() if line.startswith("| s3 |"))
+    assert f"| {summary['classification']} |" in row
+    assert f"| {summary['delta_phi']:.4f} |" in row
+    assert f"| {summary['front_velocity'] * 1e3:.1f} |" in row
+    ratio = summary["front_velocity"] / summary["front_velocity_theory"]
+    assert f"| {ratio:.2f} |" in row
+    s4 = next(line for line in text.splitlines() if line.startswith("| s4 |"))
+    assert "running" in s4 or "unreadable" in s4
+    rows = _rows(tmp_path / "out" / "scene_b_summary.csv")
+    assert rows["s3"]["status"] == "ok"
+    assert float(rows["s3"]["delta_phi"]) == float(f"{summary['delta_phi']:.6g}")
+    assert float(rows["s3"]["seismic_power"]) == float(f"{summary['seismic_power']:.6g}")
+    assert rows["s1"]["status"] == "not run"
+    for name in ("scene_b_front.png", "scene_b_map.png"):
+        assert (tmp_path / "out" / name).is_file()
+    # one seismic power: no Δφ(Sp) fit, so no fit figure
+    assert not (tmp_path / "out" / "scene_b_delta_phi.png").exists()
+
+
+def test_the_command_runs_the_sweep_with_resume_then_reports(tmp_path, monkeypatch):
+    calls, built = [], []
+
+    class Done:
+        returncode = 0
+
+    monkeypatch.setattr(
+        repro.subprocess, "run", lambda cmd, cwd, check: calls.append(cmd[1:]) or Done()
+    )
+    monkeypatch.setattr(repro, "build_report", lambda *a: built.append(a) or tmp_path / "r.md")
+    assert repro.main(["--workers", "2", "--out", str(tmp_path)]) == 0
+    assert calls == [["-m", "liqsim", "sweep", repro.SWEEP, "--resume", "--workers", "2"]]
+    assert built[0][2] == "python scripts/reproduce_scene_b.py --workers 2"
+    calls.clear()
+    assert repro.main(["--report-only", "--out", str(tmp_path)]) == 0
+    assert calls == [] and built[1][2] == "python scripts/reproduce_scene_b.py --report-only"
