@@ -14,11 +14,8 @@ file is missing or incomplete shows as "not run". Figures go beside the report a
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
-import os
-import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
@@ -27,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
+import report_tools
 from matplotlib.figure import Figure
 
 from liqsim import __version__
@@ -42,7 +39,7 @@ from liqsim.scales import GRAVITY
 from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = report_tools.REPO
 SWEEPS = {
     "threshold": "configs/sweep_scene_a_threshold.yaml",
     "stiffness": "configs/sweep_scene_a_stiffness.yaml",
@@ -270,9 +267,7 @@ def select(cases: list[CaseResult], **match: Any) -> list[CaseResult]:
     return [c for c in cases if all(same(c.settings.get(k), v) for k, v in match.items())]
 
 
-def table(header: list[str], rows: list[list[str]]) -> list[str]:
-    lines = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
-    return lines + ["| " + " | ".join(r) + " |" for r in rows]
+table = report_tools.table
 
 
 def expected(gamma: float) -> str | None:
@@ -652,11 +647,7 @@ def front_section(front: list[CaseResult], ds: Any, out_dir: Path) -> list[str]:
 # --- figures ----------------------------------------------------------------------------------
 
 
-def _figure(nrows: int, height: float, width: float = 8.0, ncols: int = 1):
-    fig = Figure(figsize=(width, height * nrows), layout="constrained")
-    FigureCanvasAgg(fig)
-    axes = [fig.add_subplot(nrows, ncols, k + 1) for k in range(nrows * ncols)]
-    return fig, axes
+_figure = report_tools.figure
 
 
 def _save(fig: Figure, path: Path) -> None:
@@ -773,9 +764,7 @@ def compaction_figure(cases: list[CaseResult], path: Path) -> bool:
 # --- costs and the whole report ---------------------------------------------------------------
 
 
-def _rel(path: Path) -> str:
-    """A path as the report names it: relative to the repository root."""
-    return Path(os.path.relpath(Path(path).resolve(), REPO)).as_posix()
+_rel = report_tools.rel
 
 
 def per_case_section(groups: dict[str, list[CaseResult]]) -> list[str]:
@@ -1004,39 +993,20 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     return path
 
 
-def run_sweeps(workers: int) -> None:
-    """`liqsim sweep FILE --resume --workers N` for the three sweep files, in order."""
-    for rel in SWEEPS.values():
-        cmd = [sys.executable, "-m", "liqsim", "sweep", rel, "--resume", "--workers", str(workers)]
-        print("+", " ".join(cmd[2:]), flush=True)
-        done = subprocess.run(cmd, cwd=REPO, check=False)
-        if done.returncode != 0:
-            print(f"(sweep {rel} exited {done.returncode}; the report shows what it left)")
-
-
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--report-only", action="store_true", help="skip the sweeps")
-    parser.add_argument("--runs-dir", type=Path, default=REPO / "runs",
-                        help="folder holding scene_a_threshold/, scene_a_stiffness/, "
-                        "scene_a_reserve/ (default: <repo>/runs)")  # fmt: skip
-    parser.add_argument("--workers", type=int, default=1, help="sweep worker processes")
-    parser.add_argument("--out", type=Path, default=REPO / "docs" / "reproduction",
-                        help="report folder (default docs/reproduction)")  # fmt: skip
-    args = parser.parse_args(argv)
+    args = report_tools.arguments(
+        __doc__.splitlines()[0],
+        "folder holding scene_a_threshold/, scene_a_stiffness/, scene_a_reserve/ "
+        "(default: <repo>/runs)",
+        argv,
+    )
     if args.workers < 1:
         print(f"--workers must be at least 1, got {args.workers}.", file=sys.stderr)
         return 2
     if not args.report_only:
-        run_sweeps(args.workers)
-    shown = ["python", "scripts/reproduce_scene_a.py"]
-    if args.report_only:
-        shown.append("--report-only")
-    if args.runs_dir.resolve() != (REPO / "runs").resolve():
-        shown += ["--runs-dir", _rel(args.runs_dir)]
-    if args.workers != 1 and not args.report_only:
-        shown += ["--workers", str(args.workers)]
-    path = build_report(args.runs_dir.resolve(), args.out.resolve(), " ".join(shown))
+        report_tools.run_sweeps(list(SWEEPS.values()), args.workers)
+    command = report_tools.shown_command("scripts/reproduce_scene_a.py", args)
+    path = build_report(args.runs_dir.resolve(), args.out.resolve(), command)
     print(f"wrote {_rel(path)}")
     return 0
 

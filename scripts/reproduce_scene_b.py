@@ -15,10 +15,8 @@ several sittings (`--resume`); the report states how many cases it holds.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
-import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
@@ -27,8 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
+import report_tools
 
 from liqsim import __version__
 from liqsim.analysis import analyze
@@ -36,38 +33,24 @@ from liqsim.analysis.figures import settling_map
 from liqsim.analysis.record import open_result
 from liqsim.errors import LiqsimError
 from liqsim.front.calibration import fit_delta_phi
+from liqsim.sweep.columns import SUMMARY_FIELDS
 from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = report_tools.REPO
 SWEEP = "configs/sweep_scene_b.yaml"
 NOT_RUN = "not run"
 MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
 FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory, as for scene A
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance
 FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
-# columns of docs/reproduction/scene_b_summary.csv, from the analysis summary
-SUMMARY_KEYS = (
-    "classification",
-    "liquefied",
-    "delta_phi",
-    "delta_phi_error",
-    "delta_phi_balance",
-    "front_velocity",
-    "front_velocity_theory",
-    "t_i",
-    "t_f",
-    "t_e",
-    "phi0",
-    "phi_c",
-    "settlement",
-    "settling_velocity",
-    "u_terminal",
-    "max_pressure_ratio",
-    "gamma",
-    "pgv",
-    "energy_density",
-    "seismic_power",
+# columns of docs/reproduction/scene_b_summary.csv: the sweep summary's analysis fields
+# less those that repeat the shaking (amplitude, frequency come from the sweep) or say
+# nothing here
+SUMMARY_KEYS = tuple(
+    k
+    for k in SUMMARY_FIELDS
+    if k not in {"amplitude", "frequency", "deborah", "pga", "n_fronts", "delta_phi_status"}
 )
 
 
@@ -102,11 +85,7 @@ class Case:
         return v if math.isfinite(v) else None
 
 
-def _rel(path: Path) -> str:
-    try:
-        return str(path.resolve().relative_to(REPO))
-    except ValueError:
-        return str(path)
+_rel = report_tools.rel
 
 
 def collect(runs_dir: Path) -> list[Case]:
@@ -160,12 +139,6 @@ def write_summary(cases: list[Case], path: Path) -> None:
             w.writerow(row)
 
 
-def _figure(nrows: int, ncols: int, height: float, width: float = 8.0):
-    fig = Figure(figsize=(width, height * nrows), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig, [fig.add_subplot(nrows, ncols, k + 1) for k in range(nrows * ncols)]
-
-
 def _power_fit(x: np.ndarray, y: np.ndarray):
     ok = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
     if ok.sum() < 3 or np.ptp(np.log(x[ok])) <= 0:
@@ -183,7 +156,7 @@ def delta_phi_figure(cases: list[Case], path: Path) -> tuple[Any, Any]:
     dphi = np.array([c.get("delta_phi") for c in done])
     err = np.array([c.get("delta_phi_error") or 0.0 for c in done])
     fits = []
-    fig, axes = _figure(1, 2, 3.6, 9.0)
+    fig, axes = report_tools.figure(1, 3.6, 9.0, ncols=2)
     for ax, x, label in ((axes[0], sp, "seismic power Sp = e f (J m$^{-3}$ s$^{-1}$)"),
                          (axes[1], e, "energy density e = ρs PGV²/4 (J m$^{-3}$)")):  # fmt: skip
         ax.errorbar(x, dphi, yerr=err, fmt="o", ms=4, capsize=2, color="C0")
@@ -213,7 +186,7 @@ def front_figure(cases: list[Case], path: Path) -> bool:
     inv = 1.0 / np.array([c.get("front_velocity") for c in done])
     phi0 = float(np.mean([c.get("phi0") for c in done]))
     ut = float(np.mean([c.get("u_terminal") for c in done]))
-    fig, (ax,) = _figure(1, 1, 3.8, 6.0)
+    fig, (ax,) = report_tools.figure(1, 3.8, 6.0)
     ax.plot(dphi, inv, "o", color="C0", label="DEM (analyze)")
     for c, x, y in zip(done, dphi, inv, strict=True):
         ax.annotate(c.id, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
@@ -235,17 +208,14 @@ def map_figure(cases: list[Case], path: Path) -> str | None:
     case = case or next((c for c in cases if c.ok), None)
     if case is None:
         return None
-    fig, (ax,) = _figure(1, 1, 4.0)
+    fig, (ax,) = report_tools.figure(1, 4.0)
     settling_map(case.analysis, ax)
     ax.set_title(f"{case.id}: A = {case.amplitude * 100:.4g} cm, f = {case.frequency:g} Hz")
     fig.savefig(path, dpi=90)
     return case.id
 
 
-def table(header: list[str], rows: list[list[str]]) -> list[str]:
-    return ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)] + [
-        "| " + " | ".join(r) + " |" for r in rows
-    ]
+table = report_tools.table
 
 
 def case_rows(cases: list[Case]) -> list[list[str]]:
@@ -419,32 +389,16 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--report-only", action="store_true", help="skip the sweep")
-    parser.add_argument("--runs-dir", type=Path, default=REPO / "runs",
-                        help="folder holding scene_b/ (default: <repo>/runs)")  # fmt: skip
-    parser.add_argument("--workers", type=int, default=1, help="sweep worker processes")
-    parser.add_argument("--out", type=Path, default=REPO / "docs" / "reproduction",
-                        help="report folder (default docs/reproduction)")  # fmt: skip
-    args = parser.parse_args(argv)
+    args = report_tools.arguments(
+        __doc__.splitlines()[0], "folder holding scene_b/ (default: <repo>/runs)", argv
+    )
     if args.workers < 1:
         print(f"--workers must be at least 1, got {args.workers}.", file=sys.stderr)
         return 2
     if not args.report_only:
-        cmd = [sys.executable, "-m", "liqsim", "sweep", SWEEP, "--resume",
-               "--workers", str(args.workers)]  # fmt: skip
-        print("+", " ".join(cmd[2:]), flush=True)
-        done = subprocess.run(cmd, cwd=REPO, check=False)
-        if done.returncode != 0:
-            print(f"(the sweep exited {done.returncode}; the report shows what it left)")
-    shown = ["python", "scripts/reproduce_scene_b.py"]
-    if args.report_only:
-        shown.append("--report-only")
-    if args.runs_dir.resolve() != (REPO / "runs").resolve():
-        shown += ["--runs-dir", _rel(args.runs_dir)]
-    if args.workers != 1 and not args.report_only:
-        shown += ["--workers", str(args.workers)]
-    path = build_report(args.runs_dir.resolve(), args.out.resolve(), " ".join(shown))
+        report_tools.run_sweeps([SWEEP], args.workers)
+    command = report_tools.shown_command("scripts/reproduce_scene_b.py", args)
+    path = build_report(args.runs_dir.resolve(), args.out.resolve(), command)
     print(f"wrote {_rel(path)}")
     return 0
 

@@ -229,7 +229,7 @@ def test_the_command_runs_the_three_sweeps_with_resume_then_reports(tmp_path, mo
         calls.append(cmd[1:])
         return Done()
 
-    monkeypatch.setattr(repro.subprocess, "run", fake_run)
+    monkeypatch.setattr(repro.report_tools.subprocess, "run", fake_run)
     monkeypatch.setattr(repro, "build_report", lambda *a: built.append(a) or tmp_path / "r.md")
     assert repro.main(["--workers", "2", "--out", str(tmp_path)]) == 0
     assert calls == [

@@ -65,7 +65,9 @@ def test_the_command_runs_the_sweep_with_resume_then_reports(tmp_path, monkeypat
         returncode = 0
 
     monkeypatch.setattr(
-        repro.subprocess, "run", lambda cmd, cwd, check: calls.append(cmd[1:]) or Done()
+        repro.report_tools.subprocess,
+        "run",
+        lambda cmd, cwd, check: calls.append(cmd[1:]) or Done(),
     )
     monkeypatch.setattr(repro, "build_report", lambda *a: built.append(a) or tmp_path / "r.md")
     assert repro.main(["--workers", "2", "--out", str(tmp_path)]) == 0

@@ -1,0 +1,70 @@
+"""What the reproduction reports share: paths, Markdown tables, figures, the command line.
+
+Imported by scripts/reproduce_scene_a.py and scripts/reproduce_scene_b.py (run from the
+repository; they put this folder on sys.path as any script's folder is).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def rel(path: Path) -> str:
+    """A path as a report names it: relative to the repository root."""
+    return Path(os.path.relpath(Path(path).resolve(), REPO)).as_posix()
+
+
+def table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """A Markdown table."""
+    lines = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
+    return lines + ["| " + " | ".join(r) + " |" for r in rows]
+
+
+def figure(nrows: int, height: float, width: float = 8.0, ncols: int = 1):
+    """A figure of nrows x ncols axes (each row `height` inches) on the Agg canvas."""
+    fig = Figure(figsize=(width, height * nrows), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = [fig.add_subplot(nrows, ncols, k + 1) for k in range(nrows * ncols)]
+    return fig, axes
+
+
+def arguments(description: str, runs_help: str, argv: list[str] | None) -> argparse.Namespace:
+    """The reports' common options: --report-only, --runs-dir, --workers, --out."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--report-only", action="store_true", help="skip the sweeps")
+    parser.add_argument("--runs-dir", type=Path, default=REPO / "runs", help=runs_help)
+    parser.add_argument("--workers", type=int, default=1, help="sweep worker processes")
+    parser.add_argument("--out", type=Path, default=REPO / "docs" / "reproduction",
+                        help="report folder (default docs/reproduction)")  # fmt: skip
+    return parser.parse_args(argv)
+
+
+def run_sweeps(sweeps: list[str], workers: int) -> None:
+    """`liqsim sweep FILE --resume --workers N` for each sweep file, in order."""
+    for path in sweeps:
+        cmd = [sys.executable, "-m", "liqsim", "sweep", path, "--resume", "--workers", str(workers)]
+        print("+", " ".join(cmd[2:]), flush=True)
+        done = subprocess.run(cmd, cwd=REPO, check=False)
+        if done.returncode != 0:
+            print(f"(sweep {path} exited {done.returncode}; the report shows what it left)")
+
+
+def shown_command(script: str, args: argparse.Namespace) -> str:
+    """The command line a report names as its origin (defaults left out)."""
+    shown = ["python", script]
+    if args.report_only:
+        shown.append("--report-only")
+    if args.runs_dir.resolve() != (REPO / "runs").resolve():
+        shown += ["--runs-dir", rel(args.runs_dir)]
+    if args.workers != 1 and not args.report_only:
+        shown += ["--workers", str(args.workers)]
+    return " ".join(shown)
