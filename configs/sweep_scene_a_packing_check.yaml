@@ -8,6 +8,8 @@
 # *_gm: the damping doubled (gamma on m rather than m_eff for equal grains, restitution ~0.25
 # instead of ~0.39, docs/physics.md §2), in the preparation and the run; *_kt: tangential
 # stiffness k_t = 2/7 k_n (a common DEM choice) instead of the papers' 2.64 k_n.
+# *_h056 / *_h084: the shipped protocol on a layer 2 / 3 times scene A's height (does a
+# taller layer at the papers' phi0 liquefy, as scene B's 1.44 m one does?).
 # Cost: ~1 min a case here at softening 1e-2, ~8 min at full stiffness, ~1-4 min a packing.
 base: scene_a_ladder.yaml
 out_dir: ../runs/scene_a_packing_check
@@ -29,3 +31,5 @@ cases:
   f01_small_gm: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.damping: 4.32e+5}
   f03_small_gm: {layer.width: 0.2, layer.preparation.deposition_friction: 0.3, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.damping: 4.32e+5}
   f01_small_kt: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.kt: 2.857e+7}
+  f01_small_h056: {layer.width: 0.2, layer.height: 0.56, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
+  f01_small_h084: {layer.width: 0.2, layer.height: 0.84, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}

@@ -51,7 +51,7 @@ SUMMARY_KEYS = tuple(
     k
     for k in SUMMARY_FIELDS
     if k not in {"amplitude", "frequency", "deborah", "pga", "n_fronts", "delta_phi_status"}
-)
+) + ("z0", "t_e_theory")  # the front's start height and its t_e: the front model's inputs
 
 
 @dataclass
@@ -236,7 +236,8 @@ def case_rows(cases: list[Case]) -> list[list[str]]:
             str(c.summary.get("classification")) if c.ok else c.status,
             fmt(c.get("delta_phi"), ".4f"), fmt(bal, ".2f"),
             fmt(c.get("front_velocity"), ".1f", 1e3), fmt(ratio, ".2f"),
-            fmt(c.get("t_i"), ".2f"), fmt(c.get("t_e"), ".1f"), fmt(settle, ".2f"),
+            fmt(c.get("t_i"), ".2f"), fmt(c.get("z0"), ".2f"), fmt(c.get("t_e"), ".1f"),
+            fmt(settle, ".2f"),
             fmt(c.get("max_pressure_ratio"), ".2f"),
             fmt(c.wall_seconds, ".1f", 1 / 60), str(c.threads or "–"),
         ])  # fmt: skip
@@ -354,7 +355,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     lines += [
         "## Per case",
         "",
-        "A in cm, f in Hz, Sp in J m⁻³ s⁻¹, front velocity in mm/s, t_i and t_e in s, wall in "
+        "A in cm, f in Hz, Sp in J m⁻³ s⁻¹, front velocity in mm/s, t_i and t_e in s, z0 (the "
+        "fitted front's height at t_i) in m, wall in "
         "minutes. bal = Δφ / Δφ_balance; ratio = front velocity / theory; settle = settling "
         "velocity / u_szC. Definitions: docs/analysis.md.",
         "",
@@ -371,6 +373,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
                 "u_front",
                 "ratio",
                 "t_i",
+                "z0",
                 "t_e",
                 "settle",
                 "max P'/σ0",
