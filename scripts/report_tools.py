@@ -23,6 +23,11 @@ def rel(path: Path) -> str:
     return Path(os.path.relpath(Path(path).resolve(), REPO)).as_posix()
 
 
+def fmt(value: float | None, spec: str = ".3g", scale: float = 1.0, empty: str = "–") -> str:
+    """A number for a table cell, `empty` for None."""
+    return empty if value is None else format(value * scale, spec)
+
+
 def table(header: list[str], rows: list[list[str]]) -> list[str]:
     """A Markdown table."""
     lines = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]

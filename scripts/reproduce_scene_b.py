@@ -48,9 +48,7 @@ FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
 # less those that repeat the shaking (amplitude, frequency come from the sweep) or say
 # nothing here
 SUMMARY_KEYS = tuple(
-    k
-    for k in SUMMARY_FIELDS
-    if k not in {"amplitude", "frequency", "deborah", "pga", "n_fronts", "delta_phi_status"}
+    k for k in SUMMARY_FIELDS if k not in {"amplitude", "frequency", "deborah", "pga", "n_fronts"}
 ) + ("z0", "t_e_theory")  # the front's start height and its t_e: the front model's inputs
 
 
@@ -120,8 +118,7 @@ def collect(runs_dir: Path) -> list[Case]:
     return out
 
 
-def fmt(v: float | None, spec: str = ".3g", scale: float = 1.0) -> str:
-    return "–" if v is None else format(v * scale, spec)
+fmt = report_tools.fmt
 
 
 def write_summary(cases: list[Case], path: Path) -> None:
