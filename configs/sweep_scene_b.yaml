@@ -5,7 +5,7 @@
 # 0.19-27 J m^-3 s^-1; summary.csv is the calibration input of the front model
 # (`front.calibration: ../runs/scene_b/summary.csv`, liqsim/front/calibration.py).
 # Every case runs at `fidelity: fast` (softening 1e-2; docs/fidelity.md, docs/speed_accuracy.md):
-# at the papers' stiffness a case costs ~5.4 h here, the sweep ~108 h. At `fast` a case is
+# Cost: at the papers' stiffness a case costs ~5.4 h here, the sweep ~108 h; at `fast` a case is
 # ~4.5e10 grain-steps, ~20-40 min here (measured wall times in docs/reproduction/scene_b.md);
 # the packing (the papers' protocol, phi0 = 0.433) is prepared once (~25 min, cached).
 # Run one case at a time on both cores, over as many sittings as it takes:

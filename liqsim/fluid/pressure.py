@@ -476,17 +476,18 @@ class PressureSolver:
             or not np.isscalar(top)
         ):
             return None
-        factor = self.linear_solver.current_factor(self._implicit_matrix(dt, 1.0))
-        if factor is None:
+        current = self.linear_solver.current_factor(self._implicit_matrix(dt, 1.0))
+        if current is None:
             return None
+        factor, perm = current
         storage, tx, tz = self._require()
         p_old = np.ascontiguousarray(p_old)
         s = np.ascontiguousarray(s)
         p_new = np.empty_like(p_old)
         change = np.empty_like(p_old)
         outflow = np.empty(self.grid.nx)
-        _backward_euler_step(p_old, s, storage, tx, tz, dt, float(top), factor, p_new, change,
-                             outflow)  # fmt: skip
+        _backward_euler_step(p_old, s, storage, tx, tz, dt, float(top), factor, perm, p_new,
+                             change, outflow)  # fmt: skip
         self.last_storage_change = change
         self.last_source = s
         self.last_outflow = outflow

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from liqsim.fluid.solvers import band_cholesky_solve
+from liqsim.fluid.solvers import band_cholesky_solve_permuted
 
 
 @njit(cache=True)
@@ -68,9 +68,12 @@ def _pressure_gradient(p, dx, dz, gx, gz):
 
 
 @njit(cache=True)
-def _backward_euler_step(p_old, s, storage, tx, tz, dt, top, factor, p_new, change, outflow):
+def _backward_euler_step(
+    p_old, s, storage, tx, tz, dt, top, factor, perm, p_new, change, outflow
+):  # fmt: skip
     """(M/Δt + K) P^{n+1} = M/Δt P^n + b(g) − S with the band factor of the matrix, then the
-    step's balance terms, as `PressureSolver.step` and `_record` compute them for θ = 1."""
+    step's balance terms, as `PressureSolver.step` and `_record` compute them for θ = 1.
+    `perm`: the factor's numbering of the unknowns (`BandedCholesky`)."""
     nzn, nx = p_old.shape
     nzc = nzn - 1
     rhs = np.empty(nzc * nx)
@@ -79,7 +82,7 @@ def _backward_euler_step(p_old, s, storage, tx, tz, dt, top, factor, p_new, chan
             rhs[j * nx + i] = storage[j, i] / dt * p_old[j, i] - s[j, i]
     for i in range(nx):
         rhs[(nzc - 1) * nx + i] += 1.0 * tz[nzc - 1, i] * top
-    x = band_cholesky_solve(factor, rhs)
+    x = band_cholesky_solve_permuted(factor, perm, rhs)
     for j in range(nzc):
         for i in range(nx):
             p_new[j, i] = x[j * nx + i]

@@ -13,6 +13,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from liqsim.errors import SpecError
 
@@ -251,6 +252,21 @@ def band_cholesky(band):
 
 
 @njit(cache=True)
+def band_cholesky_solve_permuted(band, perm, rhs):
+    """Solve A x = rhs with the band factor of Pᵀ A P: unknown k of the factor is
+    x[perm[k]] (`BandedCholesky` numbers them to narrow the band)."""
+    n = rhs.shape[0]
+    rp = np.empty(n)
+    for k in range(n):
+        rp[k] = rhs[perm[k]]
+    y = band_cholesky_solve(band, rp)
+    x = np.empty(n)
+    for k in range(n):
+        x[perm[k]] = y[k]
+    return x
+
+
+@njit(cache=True)
 def band_cholesky_solve(band, rhs):
     """Solve L Lᵀ x = rhs with the factor from `band_cholesky`."""
     n, w = band.shape
@@ -275,30 +291,49 @@ class BandedCholesky(_CachedFactorization):
     ``pbtrf`` up to 100× slower on a loaded machine for these small bands).
 
     With unknowns numbered row by row (x fastest) the periodic five-point matrix has
-    half-bandwidth ``u = nx`` (the z-neighbour; the periodic wrap at nx − 1 lies inside it),
-    so a factorization costs n nx²/2 multiply–adds and a solve 2 n nx.
+    half-bandwidth ``u = nx`` (the z-neighbour; the periodic wrap at nx − 1 lies inside it).
+    A wide, shallow grid has a narrower band in another numbering: the unknowns are
+    renumbered by reverse Cuthill–McKee (`scipy.sparse.csgraph.reverse_cuthill_mckee`)
+    when that narrows the band (scene A's 40 × 14 cells: u = 29 instead of 40), so a
+    factorization costs n u²/2 multiply–adds and a solve 2 n u with the smaller u.
     """
 
     def __init__(self) -> None:
         super().__init__()
         self._factor: np.ndarray | None = None
-        self._map: tuple[np.ndarray, np.ndarray, np.ndarray, int] | None = None
+        self._map: tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray] | None = None
 
     @staticmethod
-    def _band_map(matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-        rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
+    def _band_map(
+        matrix: sp.csr_matrix,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray]:
+        """(selected entries, band row, band offset, half-bandwidth, numbering): factor
+        unknown k is matrix unknown perm[k]; the numbering is the identity unless reverse
+        Cuthill–McKee gives a narrower band."""
+        n = matrix.shape[0]
+        rows = np.repeat(np.arange(n), np.diff(matrix.indptr))
         cols = matrix.indices
-        lower = cols <= rows
-        u = int(np.max(rows[lower] - cols[lower]))
-        return np.flatnonzero(lower), rows[lower], rows[lower] - cols[lower], u
+        perm = np.arange(n)
+        rcm = reverse_cuthill_mckee(matrix, symmetric_mode=True).astype(np.int64)
+        rank = np.empty(n, dtype=np.int64)
+        rank[rcm] = np.arange(n)
+        if np.max(np.abs(rank[rows] - rank[cols])) < np.max(np.abs(rows - cols)):
+            perm = rcm
+        else:
+            rank = perm
+        pr, pc = rank[rows], rank[cols]
+        lower = pc <= pr
+        u = int(np.max(pr[lower] - pc[lower]))
+        return np.flatnonzero(lower), pr[lower], pr[lower] - pc[lower], u, perm
 
-    def current_factor(self, matrix: sp.csr_matrix) -> np.ndarray | None:
-        """The band factor of `matrix` if the last factorization was of these values, else
-        None (for a caller that solves with `band_cholesky_solve` itself; counts a solve)."""
+    def current_factor(self, matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray] | None:
+        """The band factor of `matrix` and its numbering if the last factorization was of
+        these values, else None (for a caller that solves with
+        `band_cholesky_solve_permuted` itself; counts a solve)."""
         if self._factor is None or self._stale(matrix):
             return None
         self.n_solves += 1
-        return self._factor
+        return self._factor, self._map[4]
 
     def solve(
         self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
@@ -311,7 +346,7 @@ class BandedCholesky(_CachedFactorization):
                 or not _equal(self._indices, matrix.indices)
             ):
                 self._map = self._band_map(matrix)
-            sel, band_row, band_off, u = self._map
+            sel, band_row, band_off, u, _ = self._map
             band = np.zeros((matrix.shape[0], u + 1))
             band[band_row, band_off] = matrix.data[sel]
             if not band_cholesky(band):
@@ -319,7 +354,9 @@ class BandedCholesky(_CachedFactorization):
             self._factor = band
             self._remember(matrix)
         self.n_solves += 1
-        return band_cholesky_solve(self._factor, np.ascontiguousarray(rhs, dtype=np.float64))
+        return band_cholesky_solve_permuted(
+            self._factor, self._map[4], np.ascontiguousarray(rhs, dtype=np.float64)
+        )
 
 
 @register("cg")

@@ -94,3 +94,26 @@ def test_lagged_lu_cg_reuses_an_old_factorization_and_refactors_when_it_stops_he
     assert np.linalg.norm(a3 @ x - b) <= 1e-10 * np.linalg.norm(b)
     s.solve(a3, b)
     assert s.n_factorizations == 2 and s.last_iterations <= 1
+
+
+@pytest.mark.parametrize(("width", "height", "band"), [(0.8, 0.28, 29), (0.4, 1.44, 20)])
+def test_banded_cholesky_numbers_the_unknowns_for_the_narrower_band(width, height, band):
+    """Scene A's wide, shallow grid (40 x 14 cells, row-wise half-bandwidth 40) is
+    renumbered to a band of 29; scene B's tall one (20 x 72) keeps its row-wise 20. The
+    solution is the same either way, to round-off."""
+    g = make_grid(width, height, 0.02, 0.01)
+    rng = np.random.default_rng(1)
+    kappa = 10 ** rng.uniform(-12, -10, g.shape)
+    tx, tz = face_transmissibilities(g, kappa, 1e-3)
+    storage = (4.5e-10 * rng.uniform(0.3, 0.99, g.shape) * g.node_area)[:-1].ravel()
+    a = MatrixPattern(g).matrix(storage / 1e-4, 1.0, tx, tz)
+    b = rng.standard_normal(a.shape[0])
+    s = make_solver("cholesky_banded")
+    x = s.solve(a, b)
+    assert s._factor.shape[1] - 1 == band
+    assert np.linalg.norm(a @ x - b) <= 1e-12 * np.linalg.norm(b)
+    factor, perm = s.current_factor(a)
+    assert sorted(perm) == list(range(a.shape[0]))
+    from liqsim.fluid.solvers import band_cholesky_solve_permuted
+
+    np.testing.assert_array_equal(band_cholesky_solve_permuted(factor, perm, b), x)
