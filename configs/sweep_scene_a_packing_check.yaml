@@ -10,6 +10,8 @@
 # stiffness k_t = 2/7 k_n (a common DEM choice) instead of the papers' 2.64 k_n.
 # *_h056 / *_h084: the shipped protocol on a layer 2 / 3 times scene A's height (does a
 # taller layer at the papers' phi0 liquefy, as scene B's 1.44 m one does?).
+# *_gt05: a tangential dashpot gamma_t = gamma/2 (LAMMPS's gran/hooke/history default; the
+# papers state none), in the preparation and the run.
 # Cost: ~1 min a case here at softening 1e-2, ~8 min at full stiffness, ~1-4 min a packing.
 base: scene_a_ladder.yaml
 out_dir: ../runs/scene_a_packing_check
@@ -33,3 +35,4 @@ cases:
   f01_small_kt: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.kt: 2.857e+7}
   f01_small_h056: {layer.width: 0.2, layer.height: 0.56, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
   f01_small_h084: {layer.width: 0.2, layer.height: 0.84, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
+  f01_small_gt05: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.tangential_damping_ratio: 0.5}

@@ -25,7 +25,7 @@ import scipy
 import yaml
 
 from liqsim import __version__
-from liqsim.config.loading import spec_to_yaml
+from liqsim.config.loading import spec_to_yaml, with_defaults
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
 from liqsim.output.checkpoint import (
@@ -287,7 +287,7 @@ def spec_differences(a_yaml: str, b_yaml: str, ignore: tuple[str, ...] = RESUME_
         elif a != b and not (_is_nan(a) and _is_nan(b)):
             out.append(key or "(spec)")
 
-    walk(yaml.safe_load(a_yaml), yaml.safe_load(b_yaml), "")
+    walk(with_defaults(yaml.safe_load(a_yaml)), with_defaults(yaml.safe_load(b_yaml)), "")
     return out
 
 

@@ -88,10 +88,13 @@ def packing_key(spec: RunSpec) -> str:
     if layer["preparation"]["row_pitch"] == ROW_PITCH_DEFAULT:
         # keys of packings made before the option existed stay valid
         layer["preparation"].pop("row_pitch")
+    contact = spec.contact.model_dump(mode="json")
+    if contact["tangential_damping_ratio"] == 0.0:
+        contact.pop("tangential_damping_ratio")  # keys from before the option stay valid
     parts = {
         "grains": spec.grains.model_dump(mode="json"),
         "layer": layer,
-        "contact": spec.contact.model_dump(mode="json"),
+        "contact": contact,
         "time": spec.time.model_dump(mode="json"),
         "seed": spec.seed,
         "protocol": PROTOCOL_VERSION,

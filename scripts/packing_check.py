@@ -38,10 +38,11 @@ def table(out_dir: Path) -> list[str]:
     """Markdown rows for every case of the sweep (missing results say so)."""
     rows = {r["id"]: r for r in csv.DictReader((out_dir / "summary.csv").open())}
     lines = [
-        "| case | H (m) | deposition μ | row pitch | softening | γ (1/s) | k_t/k_n | A (mm) "
+        "| case | H (m) | deposition μ | row pitch | softening | γ (1/s) | γ_t/γ | k_t/k_n "
+        "| A (mm) "
         "| interior φ0 | ⟨φ⟩ start → end | settlement (mm) | max P'/σ0 | classification "
         "| front velocity (m/s) | Δφ | wall (s) |",
-        "|" + " --- |" * 16,
+        "|" + " --- |" * 17,
     ]
     for case in load_sweep(SWEEP).cases:
         spec, row = case.spec, rows.get(case.id, {})
@@ -50,6 +51,7 @@ def table(out_dir: Path) -> list[str]:
             f"| {case.id} | {spec.layer.height:g} | {prep.deposition_friction:g} | "
             f"{prep.row_pitch:g} | "
             f"{spec.contact.softening:g} | {spec.contact.damping:.3g} | "
+            f"{spec.contact.tangential_damping_ratio:g} | "
             f"{spec.contact.kt / spec.contact.kn:.3g} | "
             f"{1e3 * spec.shaking[0].amplitude:.3g} | "
         )

@@ -62,6 +62,7 @@ class KernelRun:
             kn,
             kt,
             gamma,
+            0.0,  # no tangential dashpot
             mu,
             0.0,
             gravity,
@@ -115,6 +116,7 @@ class KernelRun:
             self.kn,
             self.kt,
             self.gamma,
+            0.0,  # no tangential dashpot
             self.mu,
             self.gravity,
             self.rho_f,

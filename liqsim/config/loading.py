@@ -323,6 +323,21 @@ def resolve_paths(spec: RunSpec, base: Path) -> RunSpec:
     return spec
 
 
+def with_defaults(data: Any) -> Any:
+    """A stored spec mapping with the keys this version added filled at their defaults.
+
+    So that a result or checkpoint written before a key existed compares equal to the
+    same spec now (a new key's default keeps the old behaviour). A mapping this version
+    cannot read is returned as it is.
+    """
+    if not isinstance(data, dict):
+        return data
+    try:
+        return RunSpec.model_validate(data).model_dump(mode="json")
+    except ValidationError:
+        return data
+
+
 def spec_to_yaml(spec: RunSpec) -> str:
     """The full resolved spec as YAML (stored in every result file's `config` attribute)."""
     return yaml.safe_dump(spec.model_dump(mode="json"), sort_keys=False)

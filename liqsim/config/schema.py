@@ -149,6 +149,9 @@ class Contact(Section):
 
     `damping` is γ (s⁻¹) applied to the effective mass m_eff = m_i m_j/(m_i+m_j):
     F_n = k_n δ − γ m_eff v_n. Give `restitution` instead to derive γ for mean grains.
+    `tangential_damping_ratio` adds a tangential dashpot γ_t = ratio × γ (on m_eff) to the
+    spring, F_t = −k_t ξ − γ_t m_eff v_t (0, none, as the papers state; LAMMPS's
+    gran/hooke/history default is 0.5).
     """
 
     kn: PositiveFloat = 1.0e8
@@ -157,6 +160,7 @@ class Contact(Section):
     # the clamped linear law cannot rebound less than e^-2 = 0.135 (critical damping)
     restitution: Fraction(ge=0.14, le=1) | None = None
     friction: NonNegFloat = 0.5
+    tangential_damping_ratio: NonNegFloat = 0.0
     # fidelity knob: k_n and k_t are multiplied by `softening` and γ by sqrt(softening),
     # which keeps the restitution (a function of γ/sqrt(k_n/m_eff)) and allows a time step
     # 1/sqrt(softening) times larger; see docs/fidelity.md for what it costs in accuracy

@@ -72,7 +72,7 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
 def _chunk_forces(
     lo, hi, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
 ):  # fmt: skip
     """Forces of the grains lo..hi−1 and of their pairs; returns the largest overlap / radius.
 
@@ -132,7 +132,9 @@ def _chunk_forces(
             vn = vcx * nx + vcz * nz
             vt = vcx * tx + vcz * tz
             m_eff = 1.0 / (imi + inv_m[j])
-            fn, ft, xi[k] = contact_force(delta, vn, vt, xi[k], m_eff, kn, kt, gamma, mu, dt)
+            fn, ft, xi[k] = contact_force(
+                delta, vn, vt, xi[k], m_eff, kn, kt, gamma, gamma_t, mu, dt
+            )
             if store:
                 fn_store[k] = fn
                 ft_store[k] = ft
@@ -167,13 +169,14 @@ def _chunk_forces(
 def _forces_threads(
     bounds, chunk_overlap, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
 ):  # fmt: skip
     for c in prange(bounds.shape[0] - 1):
         chunk_overlap[c] = _chunk_forces(
             bounds[c], bounds[c + 1], x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-            n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+            n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+            fx, fz, tq,
             store,
         )  # fmt: skip
 
@@ -182,7 +185,7 @@ def _forces_threads(
 def compute_forces(
     x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
     fx, fz, tq, threads, store=True, chunk_overlap=None,
 ):  # fmt: skip
     """Total force and torque on every mobile grain; returns the largest overlap / radius.
@@ -198,7 +201,8 @@ def compute_forces(
         _forces_threads(
             bounds, chunk_overlap, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-            n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+            n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+            fx, fz, tq,
             store,
         )  # fmt: skip
     else:
@@ -206,7 +210,8 @@ def compute_forces(
             chunk_overlap[c] = _chunk_forces(
                 bounds[c], bounds[c + 1], x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx,
                 ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-                n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level, fx, fz, tq,
+                n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+                fx, fz, tq,
                 store,
             )  # fmt: skip
     for q in range(cross.shape[0]):
@@ -316,7 +321,7 @@ def _kick_threads(bounds, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_iner
 def forces_once(
     x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store,
-    n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
     fx, fz, tq, n_chunks,
 ):  # fmt: skip
     """`compute_forces` with its own chunk plan, for a single evaluation outside `advance`."""
@@ -325,7 +330,7 @@ def forces_once(
     return compute_forces(
         x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
         start, nbr, xi, fn_store, ft_store, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
-        n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
+        n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
         fx, fz, tq, False, True, None,
     )  # fmt: skip
 
@@ -337,7 +342,7 @@ def advance(
     r, inv_m, inv_inertia, mass, volume, ext_fx, ext_fz, wall_x0,
     start, nbr, xi, fn_store, ft_store,
     x_ref, z_ref, wall_ref, disp_x, disp_z,
-    n_mobile, width, skin, kn, kt, gamma, mu, gravity, rho_f, water_level,
+    n_mobile, width, skin, kn, kt, gamma, gamma_t, mu, gravity, rho_f, water_level,
     code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks, overlap_limit, track=True,
 ):  # fmt: skip
     """Advance the grains `n_steps` velocity-Verlet steps of `dt` from time `t`.
@@ -439,7 +444,7 @@ def advance(
         ov = compute_forces(
             x, z, vpx, vpz, vpw, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
-            n_mobile, width, kn, kt, gamma, mu, dt, gravity, rho_f, water_level,
+            n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
             fx, fz, tq, threads, _step == n_steps - 1, chunk_overlap,
         )  # fmt: skip
         if ov > max_overlap:

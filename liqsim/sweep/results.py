@@ -9,6 +9,7 @@ from typing import Any
 
 import yaml
 
+from liqsim.config.loading import with_defaults
 from liqsim.config.schema import RunSpec
 
 _STATE_ATTRS = ("completed", "config", "wall_seconds", "threads")
@@ -69,6 +70,7 @@ def config_differences(stored: str | None, spec: RunSpec) -> list[str]:
         old = yaml.safe_load(stored)
     except yaml.YAMLError:
         return ["config"]
+    old = with_defaults(old)
     new = spec.model_dump(mode="json")
     for d in (old, new):
         if isinstance(d, dict):

@@ -29,7 +29,8 @@ def _forces(model, n_chunks, threads):
     compute_forces(
         s.x, s.z, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, model.ext_fx, model.ext_fz,
         s.start, s.nbr, s.xi.copy(), fn, ft, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
-        s.n_mobile, s.width, model.kn, model.kt, model.gamma, model.mu, model.dt, 9.81, 0.0, 0.0,
+        s.n_mobile, s.width, model.kn, model.kt, model.gamma, 0.0, model.mu, model.dt, 9.81,
+        0.0, 0.0,
         *out, threads,
     )  # fmt: skip
     return out, cross
