@@ -45,3 +45,4 @@ format: setup
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache
+	rm -rf "$${XDG_CACHE_HOME:-$$HOME/.cache}/liqsim/numba"  # compiled kernels (liqsim/_kernel_cache.py)

@@ -1,11 +1,12 @@
 """Where numba caches liqsim's compiled kernels: one folder per version of the source.
 
 numba keys a cached function on the modification time of the file that defines it, not on
-the functions it inlines from other modules (the contact law in `liqsim.grains.contact` is
-inlined into the force kernel of `liqsim.grains.kernels`). After an edit of such a helper
-the kernel would load stale machine code. Keying the cache folder on a hash of every
-source file that defines numba functions makes any edit of one start a fresh cache (edits
-elsewhere, the CLI say, keep it).
+the numba functions it calls or inlines from other modules (the contact law in
+`liqsim.grains.contact` is inlined into the force kernel of `liqsim.grains.kernels`). After
+an edit of such a helper the kernel would load stale machine code. Keying the cache folder
+on a hash of every source file that uses numba makes any edit of one start a fresh cache
+(edits elsewhere, the CLI say, keep it). Folders of older sources are not pruned; `make clean`
+removes them all.
 """
 
 from __future__ import annotations
@@ -17,11 +18,11 @@ from pathlib import Path
 
 def source_hash(root: Path) -> str:
     """A short hash of the relative paths and contents of the ``*.py`` files under `root`
-    that mention ``njit`` (the modules holding compiled kernels)."""
+    that mention ``numba`` (the modules holding compiled kernels)."""
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         text = path.read_bytes()
-        if b"njit" not in text:
+        if b"numba" not in text:
             continue
         h.update(path.relative_to(root).as_posix().encode())
         h.update(b"\0")
@@ -46,5 +47,5 @@ def configure() -> None:
     if "NUMBA_CACHE_DIR" not in os.environ:
         try:
             os.environ["NUMBA_CACHE_DIR"] = str(kernel_cache_dir())
-        except OSError:  # unreadable sources or no home: keep numba's default
+        except (OSError, RuntimeError):  # unreadable sources, or no home: numba's default
             pass

@@ -30,9 +30,10 @@ import report_tools
 from liqsim import __version__
 from liqsim.analysis import analyze
 from liqsim.analysis.figures import settling_map
-from liqsim.analysis.record import open_result
+from liqsim.analysis.record import open_result, parse_config
 from liqsim.errors import LiqsimError
 from liqsim.front.calibration import fit_delta_phi
+from liqsim.output.packing_io import read_packing
 from liqsim.sweep.columns import SUMMARY_FIELDS
 from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
@@ -66,6 +67,9 @@ class Case:
     threads: int | None = None
     grain_steps: float | None = None
     fidelity: str = ""
+    softening: float | None = None
+    n_grains: int | None = None
+    packing_phi0: float | None = None  # the packing's interior φ0 (`liqsim prepare`)
     analysis: Any = None
 
     @property
@@ -111,6 +115,12 @@ def collect(runs_dir: Path) -> list[Case]:
                 steps = float(ds.attrs.get("steps", math.nan))
                 case.grain_steps = steps * float(ds.attrs.get("n_grains", math.nan))
                 case.fidelity = str(ds.attrs.get("fidelity", ""))
+                case.n_grains = int(ds.attrs.get("n_grains", 0)) or None
+                config = parse_config(ds.attrs.get("config"))
+                case.softening = float(config.get("contact", {}).get("softening", math.nan))
+                packing = Path(str(ds.attrs.get("packing", "")))
+                if packing.is_file():
+                    case.packing_phi0 = read_packing(packing)[1].get("phi0_interior_mean")
                 case.status = "ok"
             except (LiqsimError, KeyError, ValueError, OSError) as exc:
                 case.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
@@ -303,6 +313,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     wall = sum(c.wall_seconds or 0.0 for c in done)
     gsteps = sum(c.grain_steps or 0.0 for c in done if c.grain_steps and c.grain_steps > 0)
     fidelities = sorted({c.fidelity for c in done if c.fidelity})
+    softenings = sorted({c.softening for c in done if c.softening is not None})
+    phi0s = sorted({round(c.packing_phi0, 4) for c in done if c.packing_phi0 is not None})
+    grains = sorted({c.n_grains for c in done if c.n_grains})
     when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     lines = [
         '# Scene B reproduction (Ben-Zeev et al. 2022, "beyond the near field")',
@@ -317,12 +330,15 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"{(wall / len(done) / 60) if done else 0:.1f} min a case on average. The sweep runs "
         'over several sittings with `--resume`; a missing case reads "not run".',
         "",
-        "Setup (docs/physics.md §5 B): 0.4 m × 1.44 m, ~6,000 grains, dpp, κ0 = 6.6e-11 m², "
-        "X = A(1 − cos ωt) for 20 s; the packing by the paper's protocol (sediment, shake "
-        "0.62 s at 12 Hz and A = 0.0431 cm, relax 0.13 s, water to the top), interior φ0 "
-        "= 0.433 against the paper's 0.4337. Settings: "
-        f"`fidelity: {', '.join(fidelities) or 'fast'}` (softening 1e-2; its errors against "
-        "the papers' stiffness on scene A are in docs/speed_accuracy.md).",
+        "Setup (docs/physics.md §5 B; `configs/scene_b.yaml`): 0.4 m × 1.44 m, dpp, "
+        "κ0 = 6.6e-11 m², X = A(1 − cos ωt) for 20 s; the packing by the paper's protocol "
+        "(sediment, shake 0.62 s at 12 Hz and A = 0.0431 cm, relax 0.13 s, water to the "
+        "top). From the files: "
+        f"{', '.join(f'{g:,}' for g in grains) or '–'} grains, the packing's interior φ0 "
+        f"{', '.join(f'{p:.4f}' for p in phi0s) or '–'} (the paper's 0.4337), "
+        f"`fidelity: {', '.join(fidelities) or '–'}` with contact softening "
+        f"{', '.join(f'{x:g}' for x in softenings) or '–'} (its errors against the papers' "
+        "stiffness on scene A are in docs/speed_accuracy.md).",
         "",
         "## Against the paper and the theory",
         "",

@@ -301,7 +301,9 @@ class BandedCholesky(_CachedFactorization):
     def __init__(self) -> None:
         super().__init__()
         self._factor: np.ndarray | None = None
+        self._perm: np.ndarray | None = None  # the factor's numbering, set with it
         self._map: tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray] | None = None
+        self._map_pattern: tuple[np.ndarray, np.ndarray] | None = None
 
     @staticmethod
     def _band_map(
@@ -333,29 +335,34 @@ class BandedCholesky(_CachedFactorization):
         if self._factor is None or self._stale(matrix):
             return None
         self.n_solves += 1
-        return self._factor, self._map[4]
+        return self._factor, self._perm
 
     def solve(
         self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
     ) -> np.ndarray:
         if self._stale(matrix):
+            pattern = self._map_pattern
             if (
                 self._map is None
-                or self._indices is None
-                or self._indices.shape != matrix.indices.shape
-                or not _equal(self._indices, matrix.indices)
+                or pattern is None
+                or pattern[0].shape != matrix.indptr.shape
+                or pattern[1].shape != matrix.indices.shape
+                or not _equal(pattern[0], matrix.indptr)
+                or not _equal(pattern[1], matrix.indices)
             ):
                 self._map = self._band_map(matrix)
-            sel, band_row, band_off, u, _ = self._map
+                self._map_pattern = (matrix.indptr.copy(), matrix.indices.copy())
+            sel, band_row, band_off, u, perm = self._map
             band = np.zeros((matrix.shape[0], u + 1))
             band[band_row, band_off] = matrix.data[sel]
             if not band_cholesky(band):
                 raise np.linalg.LinAlgError("cholesky_banded: matrix is not positive definite")
-            self._factor = band
+            # factor and numbering change together, only once the factorization succeeded
+            self._factor, self._perm = band, perm
             self._remember(matrix)
         self.n_solves += 1
         return band_cholesky_solve_permuted(
-            self._factor, self._map[4], np.ascontiguousarray(rhs, dtype=np.float64)
+            self._factor, self._perm, np.ascontiguousarray(rhs, dtype=np.float64)
         )
 
 

@@ -20,7 +20,9 @@ def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
       sliding, ξ is rescaled so that spring and dashpot together give the cap,
       ξ = −(F_t + γ_t m_eff v_t)/k_t (with γ_t = 0: |ξ| = μ F_n / k_t). γ_t is the
       tangential dashpot (`contact.tangential_damping_ratio` × γ; 0, none, by default: the
-      papers state none; LAMMPS's gran/hooke/history defaults to γ_t = γ/2).
+      papers state none; LAMMPS's gran/hooke/history defaults to γ_t = γ/2). The rescaling
+      is LAMMPS's: where the dashpot alone exceeds the cap (a grazing contact, F_n → 0) it
+      leaves ξ of the opposite sign, the spring holding the cap against the dashpot.
 
     Parameters
     ----------

@@ -117,3 +117,24 @@ def test_banded_cholesky_numbers_the_unknowns_for_the_narrower_band(width, heigh
     from liqsim.fluid.solvers import band_cholesky_solve_permuted
 
     np.testing.assert_array_equal(band_cholesky_solve_permuted(factor, perm, b), x)
+
+
+def test_banded_cholesky_keeps_its_factor_after_a_failed_factorization():
+    """A matrix that is not positive definite (another pattern) raises and leaves the
+    factor and numbering of the last good matrix in use."""
+    import scipy.sparse as sp
+
+    n = 10
+    a1 = sp.diags([4.0] * n) - sp.diags([1.0] * (n - 1), 1) - sp.diags([1.0] * (n - 1), -1)
+    a1 = sp.lil_matrix(a1)
+    a1[0, n - 1] = a1[n - 1, 0] = -1.0  # periodic: renumbered to a narrower band
+    a1 = sp.csr_matrix(a1)
+    b = np.arange(1.0, n + 1)
+    s = make_solver("cholesky_banded")
+    x = s.solve(a1, b)
+    assert np.linalg.norm(a1 @ x - b) <= 1e-12 * np.linalg.norm(b)
+    a2 = sp.csr_matrix(sp.diags([-1.0] * n))
+    with pytest.raises(np.linalg.LinAlgError):
+        s.solve(a2, b)
+    x = s.solve(a1, b)
+    assert np.linalg.norm(a1 @ x - b) <= 1e-12 * np.linalg.norm(b)
