@@ -128,6 +128,9 @@ class Model:
         if self.mode == "dpp":
             self._setup_fluid()
         self.refresh_forces()
+        # what the constructor sets: a checkpoint from a version without one of these (a
+        # constant added since, `gamma_t` say) leaves it as constructed (`restore_state`)
+        self._constructed = frozenset(vars(self))
 
     def _setup_fluid(self) -> None:
         """Pore-pressure grid up to the water level, coupled every `update_interval` steps."""
@@ -485,7 +488,9 @@ class Model:
         """Continue from `checkpoint_state()` of a model built from the same spec and packing.
 
         Plain attributes this model has but the checkpointed one had not (e.g. made by a
-        later sample) are removed, so the two models agree attribute by attribute.
+        later sample) are removed, so the two models agree attribute by attribute; those the
+        constructor sets stay (a checkpoint from before an attribute existed keeps the
+        constructed value).
         """
 
         def copied(tree: dict) -> dict:
@@ -500,7 +505,8 @@ class Model:
             plain = value is None or isinstance(
                 value, np.ndarray | bool | int | float | str | np.generic
             )
-            if plain and name not in self._CHECKPOINT_MEMBERS and name not in saved:
+            keep = name in self._CHECKPOINT_MEMBERS or name in saved or name in self._constructed
+            if plain and not keep:
                 delattr(self, name)
         for name, value in d["scalars"].items():
             setattr(self, name, value)

@@ -46,3 +46,19 @@ def test_with_defaults_leaves_an_unreadable_mapping_alone():
     odd = {"contact": {"kn": "soft"}}
     assert with_defaults(odd) is odd
     assert with_defaults("text") == "text"
+
+
+def test_a_checkpoint_from_before_the_dashpot_resumes_with_it():
+    """A model checkpointed before `gamma_t` existed restores into one that has it: the
+    constant stays as constructed instead of being removed as a stray attribute."""
+    from liqsim.model import Model
+    from liqsim.preparation import load_or_prepare
+
+    spec = build_spec(tiny_spec_dict())
+    state, _, _ = load_or_prepare(spec)
+    d = Model(spec, state).checkpoint_state()
+    del d["scalars"]["gamma_t"]
+    fresh = Model(spec, state)
+    fresh.restore_state(d)
+    assert fresh.gamma_t == 0.0
+    fresh.advance(5)  # the kernels get every constant
