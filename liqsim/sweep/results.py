@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from liqsim.config.loading import with_defaults
+from liqsim.checkpointing import spec_differences
+from liqsim.config.loading import spec_to_yaml
 from liqsim.config.schema import RunSpec
 
 _STATE_ATTRS = ("completed", "config", "wall_seconds", "threads")
+# a case's result may sit at another path and carry another name than its spec says
+_NOT_COMPARED = ("output.path", "name")
 
 
 def result_state(path: Path) -> dict[str, Any] | None:
@@ -63,28 +65,14 @@ def stored_summary(path: Path) -> dict[str, Any] | None:
 
 
 def config_differences(stored: str | None, spec: RunSpec) -> list[str]:
-    """Dotted keys where a result's stored spec differs from the case spec (paths ignored)."""
+    """Dotted keys where a result's stored spec differs from the case spec (paths ignored).
+
+    The comparison a resume makes (`liqsim.checkpointing.spec_differences`, keys added since
+    at their defaults), less the output path and the run name.
+    """
     if not stored:
         return []
     try:
-        old = yaml.safe_load(stored)
+        return spec_differences(stored, spec_to_yaml(spec), ignore=_NOT_COMPARED)
     except yaml.YAMLError:
         return ["config"]
-    old = with_defaults(old)
-    new = spec.model_dump(mode="json")
-    for d in (old, new):
-        if isinstance(d, dict):
-            d.get("output", {}).pop("path", None)
-            d.pop("name", None)
-    return list(_diff(old, new, ""))
-
-
-def _diff(a: Any, b: Any, prefix: str) -> Iterable[str]:
-    if isinstance(a, dict) and isinstance(b, dict):
-        for k in dict.fromkeys([*a, *b]):
-            yield from _diff(a.get(k), b.get(k), f"{prefix}{k}.")
-    elif isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
-        for k, (x, y) in enumerate(zip(a, b, strict=True)):
-            yield from _diff(x, y, f"{prefix}{k}.")
-    elif a != b:
-        yield prefix.rstrip(".")
