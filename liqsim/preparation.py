@@ -45,6 +45,12 @@ log = logging.getLogger(__name__)
 
 # the initial lattice's vertical pitch (largest diameters) before `row_pitch` existed
 ROW_PITCH_DEFAULT = 1.05
+# spec keys added after packings were first cached, with the default that reproduces the
+# packings made before them: at that value a key leaves the packing key as it was
+KEY_ADDED_AT_DEFAULT = {
+    ("layer", "preparation", "row_pitch"): ROW_PITCH_DEFAULT,
+    ("contact", "tangential_damping_ratio"): 0.0,
+}
 # simulated seconds between kinetic-energy checks while settling
 CHECK_INTERVAL = 0.01
 # minimum simulated time for the elastic unloading when fluid is filled in (s)
@@ -85,20 +91,22 @@ def packing_key(spec: RunSpec) -> str:
     layer.pop("packing")
     layer["preparation"].pop("softening")
     layer["preparation"].pop("dt_factor")
-    if layer["preparation"]["row_pitch"] == ROW_PITCH_DEFAULT:
-        # keys of packings made before the option existed stay valid
-        layer["preparation"].pop("row_pitch")
-    contact = spec.contact.model_dump(mode="json")
-    if contact["tangential_damping_ratio"] == 0.0:
-        contact.pop("tangential_damping_ratio")  # keys from before the option stay valid
     parts = {
         "grains": spec.grains.model_dump(mode="json"),
         "layer": layer,
-        "contact": contact,
+        "contact": spec.contact.model_dump(mode="json"),
         "time": spec.time.model_dump(mode="json"),
         "seed": spec.seed,
         "protocol": PROTOCOL_VERSION,
     }
+    # keys of packings made before these options existed stay valid
+    for path, default in KEY_ADDED_AT_DEFAULT.items():
+        *where, name = path
+        section = parts
+        for part in where:
+            section = section[part]
+        if section[name] == default:
+            section.pop(name)
     blob = json.dumps(parts, sort_keys=True).encode()
     return hashlib.sha256(blob).hexdigest()[:16]
 
