@@ -147,10 +147,13 @@ def write_summary(cases: list[Case], path: Path) -> None:
 
 
 def _power_fit(x: np.ndarray, y: np.ndarray):
+    """The front model's power-law fit of y(x), or None where it refuses the data (fewer
+    than 3 points, a single x)."""
     ok = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
-    if ok.sum() < 3 or np.ptp(np.log(x[ok])) <= 0:
+    try:
+        return fit_delta_phi(x[ok], y[ok])
+    except LiqsimError:
         return None
-    return fit_delta_phi(x[ok], y[ok])
 
 
 def delta_phi_figure(cases: list[Case], path: Path) -> tuple[Any, Any]:

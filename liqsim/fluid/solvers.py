@@ -315,14 +315,14 @@ class BandedCholesky(_CachedFactorization):
         n = matrix.shape[0]
         rows = np.repeat(np.arange(n), np.diff(matrix.indptr))
         cols = matrix.indices
-        perm = np.arange(n)
+        identity = np.arange(n)
         rcm = reverse_cuthill_mckee(matrix, symmetric_mode=True).astype(np.int64)
-        rank = np.empty(n, dtype=np.int64)
-        rank[rcm] = np.arange(n)
+        rank = np.empty(n, dtype=np.int64)  # rank[unknown] = its place in the RCM numbering
+        rank[rcm] = identity
         if np.max(np.abs(rank[rows] - rank[cols])) < np.max(np.abs(rows - cols)):
             perm = rcm
         else:
-            rank = perm
+            perm = rank = identity
         pr, pc = rank[rows], rank[cols]
         lower = pc <= pr
         u = int(np.max(pr[lower] - pc[lower]))
