@@ -31,6 +31,7 @@ from liqsim import __version__
 from liqsim.analysis import analyze
 from liqsim.analysis.figures import settling_map
 from liqsim.analysis.record import open_result, parse_config
+from liqsim.analysis.study import SettlementBudget, settlement_budget
 from liqsim.errors import LiqsimError
 from liqsim.front.calibration import fit_delta_phi
 from liqsim.output.packing_io import read_packing
@@ -71,6 +72,7 @@ class Case:
     n_grains: int | None = None
     packing_phi0: float | None = None  # the packing's interior φ0 (`liqsim prepare`)
     analysis: Any = None
+    budget: SettlementBudget | None = None  # settlement before / during / after the front
 
     @property
     def ok(self) -> bool:
@@ -110,6 +112,7 @@ def collect(runs_dir: Path) -> list[Case]:
                 ds = open_result(case.path)
                 case.analysis = analyze(ds)
                 case.summary = dict(case.analysis.summary)
+                case.budget = budget_of(case.analysis)
                 case.wall_seconds = float(ds.attrs.get("wall_seconds", math.nan))
                 case.threads = int(ds.attrs.get("threads", 0)) or None
                 steps = float(ds.attrs.get("steps", math.nan))
@@ -129,6 +132,66 @@ def collect(runs_dir: Path) -> list[Case]:
 
 
 fmt = report_tools.fmt
+
+
+def budget_of(analysis: Any) -> SettlementBudget | None:
+    """The primary event's settlement split at its fitted front's t_i and t_f."""
+    if analysis.primary is None or not analysis.events:
+        return None
+    ev = analysis.events[analysis.primary]
+    if not ev.fit.found:
+        return None
+    rec = analysis.record
+    return settlement_budget(
+        rec.time, rec.settlement, ev.event.start, ev.fit.t_i, ev.fit.t_f, ev.t_stop
+    )
+
+
+def ratio_factors(c: Case) -> tuple[float, float, float, float] | None:
+    """front ratio, Δφ/Δφ_balance, settling rate over [t_i, t_f] / u_szC, and the product of
+    the last two, which equals the first (study.settlement_budget)."""
+    need = ("front_velocity", "front_velocity_theory", "delta_phi", "delta_phi_balance",
+            "u_terminal")  # fmt: skip
+    if c.budget is None or any(c.get(k) is None for k in need):
+        return None
+    ratio = c.get("front_velocity") / c.get("front_velocity_theory")
+    bal = c.get("delta_phi") / c.get("delta_phi_balance")
+    rate = c.budget.rate_during / c.get("u_terminal")
+    return ratio, bal, rate, bal * rate
+
+
+def budget_rows(cases: list[Case]) -> list[list[str]]:
+    rows = []
+    for c in cases:
+        if c.budget is None:
+            continue
+        f = ratio_factors(c)
+        rows.append([
+            c.id, fmt(c.budget.before, ".0%"), fmt(c.budget.during, ".0%"),
+            fmt(c.budget.after, ".0%"),
+            fmt(f[1] if f else None, ".2f"), fmt(f[2] if f else None, ".2f"),
+            fmt(f[3] if f else None, ".2f"), fmt(f[0] if f else None, ".2f"),
+        ])  # fmt: skip
+    return rows
+
+
+def off_band_lines(cases: list[Case]) -> list[str]:
+    """One line per case whose front ratio is outside FRONT_RATIO: where the factor comes from."""
+    lines = []
+    for c in cases:
+        f = ratio_factors(c)
+        if f is None or FRONT_RATIO[0] <= f[0] <= FRONT_RATIO[1]:
+            continue
+        b = c.budget
+        lines.append(
+            f"- **{c.id}: front ratio {f[0]:.2f}** = Δφ/Δφ_balance {f[1]:.2f} × settling over "
+            f"[t_i, t_f] {f[2]:.2f} u_szC. Only {b.during:.0%} of the "
+            f"settlement happened while the fitted front rose ({b.before:.0%} before t_i, "
+            f"{b.after:.0%} after t_f); the theory puts all of it there. Δφ from the initial "
+            "to the final porosity counts the rest too, so the theory's velocity, which rests "
+            "on that Δφ, is too low by the first factor."
+        )
+    return lines
 
 
 def write_summary(cases: list[Case], path: Path) -> None:
@@ -369,6 +432,32 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     if map_case:
         lines += [f"![settling map of {map_case}]({FIGURES[2]})", ""]
     lines += [
+        "## Where the settlement happened",
+        "",
+        "The drained theory has the grains above a sharp front settle at u_szC and those "
+        "below rest, so all of an event's settlement happens while the front rises. The "
+        "fitted front's ratio to the theory then factors exactly into Δφ/Δφ_balance (how "
+        "much more the swept sub-layers compacted, initial to final, than the settlement "
+        "during the rise accounts for) and the settling rate during the rise over u_szC "
+        "(`liqsim.analysis.study.settlement_budget`). Shares of each case's settlement "
+        "before t_i, during [t_i, t_f] and after t_f (to the end of the record):",
+        "",
+        *table(
+            [
+                "case",
+                "before t_i",
+                "during",
+                "after t_f",
+                "Δφ/Δφ_bal",
+                "rate/u_szC",
+                "product",
+                "ratio",
+            ],
+            budget_rows(cases),
+        ),  # fmt: skip
+        "",
+        *off_band_lines(cases),
+        "",
         "## Per case",
         "",
         "A in cm, f in Hz, Sp in J m⁻³ s⁻¹, front velocity in mm/s, t_i and t_e in s, z0 (the "

@@ -75,6 +75,61 @@ def passage_velocity(
     return (upper - lower) * h0 / float(t[k_hi] - t[k_lo])
 
 
+@dataclass(frozen=True)
+class SettlementBudget:
+    """Where an event's settlement happened relative to its fitted front (fractions of it).
+
+    ``before``: from the event start to t_i; ``during``: over the fitted rise [t_i, t_f];
+    ``after``: from t_f to the end of the event's span. ``rate_during`` is the mean
+    settlement rate over [t_i, t_f] (m/s).
+    """
+
+    before: float
+    during: float
+    after: float
+    rate_during: float
+
+
+def settlement_budget(
+    time: np.ndarray,
+    settlement: np.ndarray,
+    t_start: float,
+    t_i: float,
+    t_f: float,
+    t_stop: float,
+) -> SettlementBudget | None:
+    """Split an event's settlement at the fitted front's t_i and t_f; None without any.
+
+    The drained front theory (docs/physics.md §4) puts all of it in [t_i, t_f]: the grains
+    above a sharp front settle at u_szC, those below rest. With that budget, the fitted
+    front's ratio to the theory factors exactly as
+
+        u_front / u_theory = (Δφ / Δφ_balance) · (rate_during / u_szC),
+
+    u_theory = (1 − φ0) u_szC / Δφ and Δφ_balance = (1 − φ0) · settlement / rise over
+    [t_i, t_f] (docs/analysis.md §3): a Δφ measured from the initial to the final porosity
+    also counts what settled before t_i and after t_f, the balance does not.
+
+    Parameters
+    ----------
+    time, settlement : ndarray, shape (nt,)
+        Sample times (s) and the surface's settlement (m, positive down) since the start.
+    t_start, t_i, t_f, t_stop : float
+        The event's start, the fitted front's start and end, and the end of the event's span
+        (s), in increasing order.
+    """
+    t = np.asarray(time, dtype=float)
+    s = np.asarray(settlement, dtype=float)
+    if not t_start <= t_i < t_f <= t_stop:
+        return None
+    at = np.interp([t_start, t_i, t_f, t_stop], t, s)
+    total = float(at[3] - at[0])
+    if not math.isfinite(total) or total <= 0.0:
+        return None
+    before, during, after = (float(b - a) / total for a, b in zip(at[:-1], at[1:], strict=True))
+    return SettlementBudget(before, during, after, float(at[2] - at[1]) / (t_f - t_i))
+
+
 def surface_sublayer(z: np.ndarray, surface: np.ndarray | float) -> np.ndarray:
     """Index of the sub-layer that holds the surface (sub-layers of height dz from z[0] - dz/2)."""
     dz = float(np.median(np.diff(z))) if z.size > 1 else 1.0

@@ -248,3 +248,15 @@ def test_the_command_runs_the_three_sweeps_with_resume_then_reports(tmp_path, mo
     calls.clear()
     assert repro.main(["--report-only", "--out", str(tmp_path)]) == 0
     assert calls == [] and built[1][2] == "python scripts/reproduce_scene_a.py --report-only"
+
+
+def test_settlement_budget_splits_at_the_front_fit():
+    t = np.linspace(0.0, 10.0, 1001)
+    # 1 mm/s until t = 2, 3 mm/s until t = 6, then 0.5 mm/s: 2 + 12 + 2 = 16 mm
+    rate = np.where(t < 2.0, 1e-3, np.where(t < 6.0, 3e-3, 0.5e-3))
+    s = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))])
+    b = study.settlement_budget(t, s, 0.0, 2.0, 6.0, 10.0)
+    assert (b.before, b.during, b.after) == pytest.approx((2 / 16, 12 / 16, 2 / 16), abs=2e-3)
+    assert b.rate_during == pytest.approx(3e-3, rel=2e-3)
+    assert study.settlement_budget(t, s, 0.0, 6.0, 2.0, 10.0) is None  # t_f before t_i
+    assert study.settlement_budget(t, np.zeros_like(t), 0.0, 2.0, 6.0, 10.0) is None

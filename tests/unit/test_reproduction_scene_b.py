@@ -6,6 +6,7 @@ import csv
 import sys
 from pathlib import Path
 
+import pytest
 from synthetic import Scenario, make_dataset
 
 from liqsim.analysis import analyze_dataset
@@ -39,13 +40,20 @@ def test_report_and_summary_carry_the_analysis_of_the_file(tmp_path):
     text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
     summary = analyze_dataset(ds)
     assert "Results present: 1 of 20 cases" in text
-    row = next(line for line in text.splitlines() if line.startswith("| s3 |"))
+    per_case = text.split("## Per case")[1].splitlines()
+    row = next(line for line in per_case if line.startswith("| s3 |"))
     assert f"| {summary['classification']} |" in row
     assert f"| {summary['delta_phi']:.4f} |" in row
     assert f"| {summary['front_velocity'] * 1e3:.1f} |" in row
     ratio = summary["front_velocity"] / summary["front_velocity_theory"]
     assert f"| {ratio:.2f} |" in row
-    s4 = next(line for line in text.splitlines() if line.startswith("| s4 |"))
+    # the budget's factors multiply to the front ratio (study.settlement_budget's identity)
+    case = next(c for c in repro.collect(tmp_path / "runs") if c.id == "s3")
+    factors = repro.ratio_factors(case)
+    assert factors[0] == pytest.approx(ratio, rel=1e-9)
+    assert factors[3] == pytest.approx(factors[0], rel=1e-3)
+    assert case.budget.before + case.budget.during + case.budget.after == pytest.approx(1.0)
+    s4 = next(line for line in per_case if line.startswith("| s4 |"))
     assert "running" in s4 or "unreadable" in s4
     rows = _rows(tmp_path / "out" / "scene_b_summary.csv")
     assert rows["s3"]["status"] == "ok"
