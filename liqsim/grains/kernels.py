@@ -380,6 +380,11 @@ def advance(
     if not threads:
         n_chunks = 1
     bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
+    # the kick/drift pass costs the same per grain: its chunks split the grains evenly (the
+    # force chunks split the contact list, which is longer at depth)
+    gbounds = np.empty(n_chunks + 1, dtype=np.int64)
+    for c in range(n_chunks + 1):
+        gbounds[c] = (n_mobile * c) // n_chunks
     # per-contact reactions on a later chunk's grains (none with one chunk)
     n_c = nbr.shape[0] if n_chunks > 1 else 0
     cfx = np.zeros(n_c)
@@ -406,7 +411,7 @@ def advance(
         kick = _step > 0
         if threads:
             _kick_drift_threads(
-                bounds, chunk_d2, dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m,
+                gbounds, chunk_d2, dt, kick, x, z, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m,
                 inv_inertia, vpx, vpz, vpw, track, disp_x, disp_z, x_ref, z_ref, width,
             )  # fmt: skip
         else:
@@ -461,7 +466,7 @@ def advance(
             break
     if not kicked:  # the last step's second half-kick
         if threads:
-            _kick_threads(bounds, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia)
+            _kick_threads(gbounds, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia)
         else:
             _chunk_kick(0, n_mobile, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_inertia)
     return (
