@@ -183,14 +183,25 @@ def off_band_lines(cases: list[Case]) -> list[str]:
         if f is None or FRONT_RATIO[0] <= f[0] <= FRONT_RATIO[1]:
             continue
         b = c.budget
-        lines.append(
+        line = (
             f"- **{c.id}: front ratio {f[0]:.2f}** = Δφ/Δφ_balance {f[1]:.2f} × settling over "
-            f"[t_i, t_f] {f[2]:.2f} u_szC. Only {b.during:.0%} of the "
-            f"settlement happened while the fitted front rose ({b.before:.0%} before t_i, "
-            f"{b.after:.0%} after t_f); the theory puts all of it there. Δφ from the initial "
-            "to the final porosity counts the rest too, so the theory's velocity, which rests "
-            "on that Δφ, is too low by the first factor."
+            f"[t_i, t_f] {f[2]:.2f} u_szC. {b.during:.0%} of the settlement happened while the "
+            f"fitted front rose ({b.before:.0%} before t_i, {b.after:.0%} after t_f); the "
+            "theory puts all of it there. "
         )
+        if abs(math.log(f[1])) >= abs(math.log(f[2])):
+            more = "more" if f[1] > 1 else "less"
+            line += (
+                f"The swept sub-layers compacted {f[1]:.2f} times {more} from initial to final "
+                "than the settlement during the rise accounts for, and the theory's velocity "
+                f"rests on that Δφ: it is too {'low' if f[1] > 1 else 'high'} by that factor."
+            )
+        else:
+            line += (
+                f"The grains above the front settled at {f[2]:.2f} u_szC during the rise, not "
+                "at u_szC as the theory has them: the larger factor."
+            )
+        lines.append(line)
     return lines
 
 
@@ -354,7 +365,7 @@ def agreement(cases: list[Case]) -> list[str]:
         )
     if bal:
         lines.append(
-            f"- **Δφ against the mass balance** Δφ_balance = (1 − φc) s / rise: ratio "
+            f"- **Δφ against the mass balance** Δφ_balance = (1 − φ0) s / rise: ratio "
             f"{min(bal):.2f}–{max(bal):.2f}, {bal_ok} of {len(bal)} within ±25%."
         )
     if settle:
@@ -436,7 +447,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         "The drained theory has the grains above a sharp front settle at u_szC and those "
         "below rest, so all of an event's settlement happens while the front rises. The "
-        "fitted front's ratio to the theory then factors exactly into Δφ/Δφ_balance (how "
+        "fitted front's ratio to the theory factors exactly into Δφ/Δφ_balance (how "
         "much more the swept sub-layers compacted, initial to final, than the settlement "
         "during the rise accounts for) and the settling rate during the rise over u_szC "
         "(`liqsim.analysis.study.settlement_budget`). Shares of each case's settlement "

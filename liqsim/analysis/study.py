@@ -120,9 +120,10 @@ def settlement_budget(
     """
     t = np.asarray(time, dtype=float)
     s = np.asarray(settlement, dtype=float)
-    if not t_start <= t_i < t_f <= t_stop:
+    ok = np.isfinite(t) & np.isfinite(s)  # as the balance reads it (compaction.py)
+    if ok.sum() < 2 or not t_start <= t_i < t_f <= t_stop:
         return None
-    at = np.interp([t_start, t_i, t_f, t_stop], t, s)
+    at = np.interp([t_start, t_i, t_f, t_stop], t[ok], s[ok])
     total = float(at[3] - at[0])
     if not math.isfinite(total) or total <= 0.0:
         return None

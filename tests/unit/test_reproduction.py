@@ -260,3 +260,7 @@ def test_settlement_budget_splits_at_the_front_fit():
     assert b.rate_during == pytest.approx(3e-3, rel=2e-3)
     assert study.settlement_budget(t, s, 0.0, 6.0, 2.0, 10.0) is None  # t_f before t_i
     assert study.settlement_budget(t, np.zeros_like(t), 0.0, 2.0, 6.0, 10.0) is None
+    gappy = s.copy()
+    gappy[300:310] = np.nan  # missing samples are skipped, as the mass balance skips them
+    b2 = study.settlement_budget(t, gappy, 0.0, 2.0, 6.0, 10.0)
+    assert b2.during == pytest.approx(b.during, abs=1e-3) and np.isfinite(b2.rate_during)

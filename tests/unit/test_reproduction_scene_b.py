@@ -51,7 +51,7 @@ def test_report_and_summary_carry_the_analysis_of_the_file(tmp_path):
     case = next(c for c in repro.collect(tmp_path / "runs") if c.id == "s3")
     factors = repro.ratio_factors(case)
     assert factors[0] == pytest.approx(ratio, rel=1e-9)
-    assert factors[3] == pytest.approx(factors[0], rel=1e-3)
+    assert factors[3] == pytest.approx(factors[0], rel=1e-12)
     assert case.budget.before + case.budget.during + case.budget.after == pytest.approx(1.0)
     s4 = next(line for line in per_case if line.startswith("| s4 |"))
     assert "running" in s4 or "unreadable" in s4
@@ -84,3 +84,30 @@ def test_the_command_runs_the_sweep_with_resume_then_reports(tmp_path, monkeypat
     calls.clear()
     assert repro.main(["--report-only", "--out", str(tmp_path)]) == 0
     assert calls == [] and built[1][2] == "python scripts/reproduce_scene_b.py --report-only"
+
+
+def _case(dphi, dphi_bal, rate, before, during, after):
+    """A run case with the summary numbers the budget lines read (u_szC 1 mm/s, φ0 0.43)."""
+    u, phi0 = 1e-3, 0.43
+    theory = (1 - phi0) / dphi * u
+    fv = theory * (dphi / dphi_bal) * rate  # the identity: ratio = bal × rate
+    summary = {"front_velocity": fv, "front_velocity_theory": theory, "delta_phi": dphi,
+               "delta_phi_balance": dphi_bal, "u_terminal": u}  # fmt: skip
+    c = repro.Case("sx", Path("sx.nc"), 4.31e-4, 7.61, status="ok", summary=summary)
+    c.budget = repro.SettlementBudget(before, during, after, rate * u)
+    return c
+
+
+def test_off_band_lines_name_the_larger_factor_and_its_direction():
+    inside = _case(0.004, 0.004, 1.0, 0.1, 0.8, 0.1)
+    slow = _case(0.002, 0.004, 1.0, 0.05, 0.9, 0.05)  # Δφ half the balance: ratio 0.5
+    fast = _case(0.004, 0.0024, 1.1, 0.47, 0.19, 0.34)  # s2-like: ratio 1.83
+    settle = _case(0.004, 0.004, 1.5, 0.0, 1.0, 0.0)  # the rate factor dominates
+    assert repro.off_band_lines([inside]) == []
+    lines = repro.off_band_lines([slow, fast, settle])
+    assert len(lines) == 3
+    assert "front ratio 0.50" in lines[0] and "less" in lines[0] and "too high" in lines[0]
+    assert "front ratio 1.83" in lines[1] and "too low" in lines[1] and "19%" in lines[1]
+    assert "settled at 1.50 u_szC" in lines[2]
+    f = repro.ratio_factors(fast)
+    assert f[0] == pytest.approx(f[3], rel=1e-12) and f[1] == pytest.approx(0.004 / 0.0024)
