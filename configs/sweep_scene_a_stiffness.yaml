@@ -1,7 +1,7 @@
 # Softening check of the scene A threshold study (docs/reproduction/scene_a.md; docs/physics.md §5): seed 1 at
-# Gamma = 0.10 and 0.25, hpp and dpp, at the papers' stiffness (softening 1) and at 1e-3;
-# the 1e-2 runs are those of sweep_scene_a_threshold.yaml. Cost: ~14 min a full-stiffness
-# case here (1 thread), < 1 min at 1e-3.
+# Gamma = 0.10 and 0.25, hpp and dpp, at the papers' stiffness (softening 1), at 1e-1 and at
+# 1e-3; the 1e-2 runs are those of sweep_scene_a_threshold.yaml. Cost: ~14 min a
+# full-stiffness case here (1 thread), ~3-5 min at 1e-1, < 1 min at 1e-3.
 base: scene_a_threshold.yaml
 out_dir: ../runs/scene_a_stiffness
 cases:
@@ -13,3 +13,7 @@ cases:
   hpp_g250_kn1e-3_s1: {fluid.mode: hpp, shaking.0.frequency: 12.0057, contact.softening: 1.0e-03, seed: 1}
   dpp_g100_kn1e-3_s1: {fluid.mode: dpp, shaking.0.frequency: 7.5930, contact.softening: 1.0e-03, seed: 1}
   dpp_g250_kn1e-3_s1: {fluid.mode: dpp, shaking.0.frequency: 12.0057, contact.softening: 1.0e-03, seed: 1}
+  hpp_g100_kn1e-1_s1: {fluid.mode: hpp, shaking.0.frequency: 7.5930, contact.softening: 1.0e-01, seed: 1}
+  hpp_g250_kn1e-1_s1: {fluid.mode: hpp, shaking.0.frequency: 12.0057, contact.softening: 1.0e-01, seed: 1}
+  dpp_g100_kn1e-1_s1: {fluid.mode: dpp, shaking.0.frequency: 7.5930, contact.softening: 1.0e-01, seed: 1}
+  dpp_g250_kn1e-1_s1: {fluid.mode: dpp, shaking.0.frequency: 12.0057, contact.softening: 1.0e-01, seed: 1}

@@ -386,46 +386,55 @@ def drained_bound_lines(cases: list[CaseResult]) -> list[str]:
     ]
 
 
+def _verdict_word(ok: bool | None) -> str:
+    return NOT_RUN if ok is None else ("yes" if ok else "no")
+
+
 def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) -> list[str]:
-    rows, verdicts = [], []
+    """The softening check: seed 1 at softening 1, 1e-1, 1e-2 (the study's) and 1e-3, and,
+    for 1e-2 and 1e-1, whether the change from full stiffness stays below the seed spread
+    (over seeds 1-3 at 1e-2, the only softening run with three seeds)."""
+    rows: list[list[str]] = []
+    verdicts: dict[str, list[str]] = {"1e-2": [], "1e-1": []}
     for mode in MODES:
         for g in (0.10, 0.25):
             seeds = select(main_cases(threshold), mode=mode, gamma=g)
             mid = select(seeds, seed=1)
             full = select(stiffness, mode=mode, gamma=g, softening=1.0)
+            tenth = select(stiffness, mode=mode, gamma=g, softening=1.0e-1)
             soft = select(stiffness, mode=mode, gamma=g, softening=1.0e-3)
-            passes = []
+            passes: dict[str, list[bool | None]] = {"1e-2": [], "1e-1": []}
             for key, spec, scale in (("relative", ".3g", 100.0), ("transmission", ".3f", 1.0)):
-                a = full[0].get(key) if full else None
-                b = mid[0].get(key) if mid else None
-                c = soft[0].get(key) if soft else None
+                a, t, b, c = (
+                    runs[0].get(key) if runs else None for runs in (full, tenth, mid, soft)
+                )
                 spread = seed_stats([x.get(key) for x in seeds])[1]
-                diff = None if a is None or b is None else abs(b - a)
-                ok = None if diff is None or spread is None else diff < spread
-                passes.append(ok)
+                cells = []
+                for level, v in (("1e-2", b), ("1e-1", t)):
+                    diff = None if a is None or v is None else abs(v - a)
+                    ok = None if diff is None or spread is None else diff < spread
+                    passes[level].append(ok)
+                    cells.append((diff, ok))
                 rows.append(
                     [mode, gamma_label(g), "Δ⟨φ⟩/φ0 (%)" if key == "relative" else "transmission"]
-                    + [fmt(v, spec, scale) for v in (a, b, c, diff, spread)]
-                    + [NOT_RUN if ok is None else ("yes" if ok else "no")]
+                    + [fmt(v, spec, scale) for v in (a, t, b, c)]
+                    + [fmt(spread, spec, scale)]
+                    + [f"{fmt(d, spec, scale)} ({_verdict_word(ok)})" for d, ok in cells]
                 )
-            if None in passes:
-                verdicts.append(f"{mode} Γ = {gamma_label(g)}: {NOT_RUN}")
-            else:
-                verdicts.append(
-                    f"{mode} Γ = {gamma_label(g)}: {'passes' if all(passes) else 'fails'}"
-                )
-    header = ["mode", "Γ", "number", "softening 1", "1e-2 (seed 1)", "1e-3"]
-    header += ["|1e-2 − 1|", "seed spread at 1e-2", "change < spread"]
-    overall = [v for v in verdicts if NOT_RUN not in v]
-    if len(overall) < len(verdicts):
-        summary = "incomplete (some runs missing)"
-    else:
-        summary = "passes" if all(v.endswith("passes") for v in verdicts) else "fails"
-    return [
-        *table(header, rows),
-        "",
-        f"**Verdict on softening 1e-2: {summary}** ({'; '.join(verdicts)}).",
-    ]
+            for level, p in passes.items():
+                word = NOT_RUN if None in p else ("passes" if all(p) else "fails")
+                verdicts[level].append(f"{mode} Γ = {gamma_label(g)}: {word}")
+    header = ["mode", "Γ", "number", "softening 1", "1e-1", "1e-2 (seed 1)", "1e-3"]
+    header += ["seed spread at 1e-2", "|1e-2 − 1| < spread", "|1e-1 − 1| < spread"]
+    lines = [*table(header, rows), ""]
+    for level, v in verdicts.items():
+        if any(NOT_RUN in x for x in v):
+            summary = "incomplete (some runs missing)"
+        else:
+            summary = "passes" if all(x.endswith("passes") for x in v) else "fails"
+        lines.append(f"**Verdict on softening {level}: {summary}** ({'; '.join(v)}).")
+        lines.append("")
+    return lines[:-1]
 
 
 RATE_ROWS = (
@@ -942,9 +951,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "## Softening check",
         "",
         "Seed 1 at Γ = 0.10 and 0.25: the two numbers at the papers' stiffness (softening 1), "
-        "at the study's 1e-2 and at 1e-3, against the seed spread (standard deviation over "
-        "seeds 1–3) at 1e-2. Issue 11 accepts 1e-2 where changing it to full stiffness moves "
-        "each number by less than the seed spread.",
+        "at 1e-1, at the study's 1e-2 and at 1e-3, against the seed spread (standard "
+        "deviation over seeds 1–3) at 1e-2. Issue 11 accepts a softening where changing it "
+        "to full stiffness moves each number by less than the seed spread.",
         "",
         *softening_section(thr, stiff),
         "",
