@@ -44,7 +44,9 @@ SWEEP = "configs/sweep_scene_b.yaml"
 NOT_RUN = "not run"
 MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
 FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory, as for scene A
-BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance
+# the analysis' ratios the report shows: front velocity / theory, Δφ / Δφ_balance (within
+# 25% is `delta_phi_consistent`), settling velocity / u_szC
+RATIO_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "settling_ratio")
 FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
 # columns of docs/reproduction/scene_b_summary.csv: the sweep summary's analysis fields
 # less those that repeat the shaking (amplitude, frequency come from the sweep) or say
@@ -150,13 +152,11 @@ def budget_of(analysis: Any) -> SettlementBudget | None:
 def ratio_factors(c: Case) -> tuple[float, float, float, float] | None:
     """front ratio, Δφ/Δφ_balance, settling rate over [t_i, t_f] / u_szC, and the product of
     the last two, which equals the first (study.settlement_budget)."""
-    need = ("front_velocity", "front_velocity_theory", "delta_phi", "delta_phi_balance",
-            "u_terminal")  # fmt: skip
-    if c.budget is None or any(c.get(k) is None for k in need):
+    ratio, bal, u = (c.get(k) for k in ("front_velocity_ratio", "delta_phi_balance_ratio",
+                                         "u_terminal"))  # fmt: skip
+    if c.budget is None or ratio is None or bal is None or not u:
         return None
-    ratio = c.get("front_velocity") / c.get("front_velocity_theory")
-    bal = c.get("delta_phi") / c.get("delta_phi_balance")
-    rate = c.budget.rate_during / c.get("u_terminal")
+    rate = c.budget.rate_during / u
     return ratio, bal, rate, bal * rate
 
 
@@ -305,15 +305,8 @@ table = report_tools.table
 def case_rows(cases: list[Case]) -> list[list[str]]:
     rows = []
     for c in cases:
-        ratio = None
-        if c.get("front_velocity") and c.get("front_velocity_theory"):
-            ratio = c.get("front_velocity") / c.get("front_velocity_theory")
-        bal = None
-        if c.get("delta_phi") and c.get("delta_phi_balance"):
-            bal = c.get("delta_phi") / c.get("delta_phi_balance")
-        settle = None
-        if c.get("settling_velocity") and c.get("u_terminal"):
-            settle = c.get("settling_velocity") / c.get("u_terminal")
+        # the analysis' own ratios (docs/analysis.md §3, §6)
+        ratio, bal, settle = (c.get(k) for k in RATIO_KEYS)
         rows.append([
             c.id, f"{c.amplitude * 100:.4g}", f"{c.frequency:g}", fmt(c.get("gamma"), ".3f"),
             fmt(c.get("seismic_power"), ".3g"),
@@ -333,23 +326,9 @@ def agreement(cases: list[Case]) -> list[str]:
     if not done:
         return ["No case has been run yet."]
     liq = [c for c in done if c.summary.get("liquefied")]
-    ratios = [
-        c.get("front_velocity") / c.get("front_velocity_theory")
-        for c in done
-        if c.get("front_velocity") and c.get("front_velocity_theory")
-    ]
-    bal = [
-        c.get("delta_phi") / c.get("delta_phi_balance")
-        for c in done
-        if c.get("delta_phi") and c.get("delta_phi_balance")
-    ]
-    settle = [
-        c.get("settling_velocity") / c.get("u_terminal")
-        for c in done
-        if c.get("settling_velocity") and c.get("u_terminal")
-    ]
+    ratios, bal, settle = ([v for c in done if (v := c.get(k)) is not None] for k in RATIO_KEYS)
     in_band = sum(FRONT_RATIO[0] <= r <= FRONT_RATIO[1] for r in ratios)
-    bal_ok = sum(abs(b - 1) <= BALANCE_TOLERANCE for b in bal)
+    bal_ok = sum(c.summary.get("delta_phi_consistent") is True for c in done)
     lines = [
         f"- **Liquefaction beyond the near field** (the paper: drained liquefaction at low "
         f"PGA, far from the source): {len(liq)} of {len(done)} cases run are classified "

@@ -92,7 +92,9 @@ def _case(dphi, dphi_bal, rate, before, during, after):
     theory = (1 - phi0) / dphi * u
     fv = theory * (dphi / dphi_bal) * rate  # the identity: ratio = bal × rate
     summary = {"front_velocity": fv, "front_velocity_theory": theory, "delta_phi": dphi,
-               "delta_phi_balance": dphi_bal, "u_terminal": u}  # fmt: skip
+               "delta_phi_balance": dphi_bal, "u_terminal": u,
+               "front_velocity_ratio": fv / theory,
+               "delta_phi_balance_ratio": dphi / dphi_bal}  # fmt: skip
     c = repro.Case("sx", Path("sx.nc"), 4.31e-4, 7.61, status="ok", summary=summary)
     c.budget = repro.SettlementBudget(before, during, after, rate * u)
     return c
