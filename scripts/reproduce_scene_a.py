@@ -390,12 +390,21 @@ def _verdict_word(ok: bool | None) -> str:
     return NOT_RUN if ok is None else ("yes" if ok else "no")
 
 
+def _pass_word(ok: bool | None) -> str:
+    return NOT_RUN if ok is None else ("passes" if ok else "fails")
+
+
+def _all_of(oks: list[bool | None]) -> bool | None:
+    """True if every check passed, None if any is missing, else False."""
+    return None if None in oks else all(oks)
+
+
 def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) -> list[str]:
     """The softening check: seed 1 at softening 1, 1e-1, 1e-2 (the study's) and 1e-3, and,
     for 1e-2 and 1e-1, whether the change from full stiffness stays below the seed spread
     (over seeds 1-3 at 1e-2, the only softening run with three seeds)."""
     rows: list[list[str]] = []
-    verdicts: dict[str, list[str]] = {"1e-2": [], "1e-1": []}
+    verdicts: dict[str, list[tuple[str, bool | None]]] = {"1e-2": [], "1e-1": []}
     for mode in MODES:
         for g in (0.10, 0.25):
             seeds = select(main_cases(threshold), mode=mode, gamma=g)
@@ -422,19 +431,16 @@ def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) 
                     + [f"{fmt(d, spec, scale)} ({_verdict_word(ok)})" for d, ok in cells]
                 )
             for level, p in passes.items():
-                word = NOT_RUN if None in p else ("passes" if all(p) else "fails")
-                verdicts[level].append(f"{mode} Γ = {gamma_label(g)}: {word}")
+                verdicts[level].append((f"{mode} Γ = {gamma_label(g)}", _all_of(p)))
     header = ["mode", "Γ", "number", "softening 1", "1e-1", "1e-2 (seed 1)", "1e-3"]
     header += ["seed spread at 1e-2", "|1e-2 − 1| < spread", "|1e-1 − 1| < spread"]
-    lines = [*table(header, rows), ""]
-    for level, v in verdicts.items():
-        if any(NOT_RUN in x for x in v):
-            summary = "incomplete (some runs missing)"
-        else:
-            summary = "passes" if all(x.endswith("passes") for x in v) else "fails"
-        lines.append(f"**Verdict on softening {level}: {summary}** ({'; '.join(v)}).")
-        lines.append("")
-    return lines[:-1]
+    lines = [*table(header, rows)]
+    for level, cells in verdicts.items():
+        overall = _all_of([ok for _, ok in cells])
+        summary = "incomplete (some runs missing)" if overall is None else _pass_word(overall)
+        parts = "; ".join(f"{label}: {_pass_word(ok)}" for label, ok in cells)
+        lines += ["", f"**Verdict on softening {level}: {summary}** ({parts})."]
+    return lines
 
 
 RATE_ROWS = (
