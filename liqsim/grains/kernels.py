@@ -70,7 +70,7 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
 
 # error_model="numpy": a float division by zero gives inf/NaN (caught by the overlap check
 # of `advance`) instead of a Python exception, which drops a test and branch per division in
-# the pair loop: the hpp step is ~5% faster, bit for bit the same (docs/performance.md)
+# the pair loop: the hpp step is ~4% faster, bit for bit the same (docs/performance.md)
 @njit(cache=True, error_model="numpy")
 def _chunk_forces(
     lo, hi, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
