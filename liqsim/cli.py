@@ -195,18 +195,70 @@ def _check_run_inputs(spec) -> None:
         check_compatible(spec, state, Path(spec.layer.packing))
 
 
+def _validate_sweep_file(path: Path) -> None:
+    """`validate` for a sweep spec: every case's mode and cost estimate, or (exit 2, one
+    error paragraph) every invalid case with its reason."""
+    from liqsim.config import derive
+    from liqsim.config.loading import record_motions
+    from liqsim.sweep import load_sweep
+
+    sweep = load_sweep(path)
+    lines, bad = [], []
+    total = 0.0
+    for case in sweep.cases:
+        if case.spec is None:
+            bad.append(case.error)
+            continue
+        spec = case.spec
+        try:
+            _check_run_inputs(spec)
+            d = derive(spec, records=record_motions(spec))
+        except LiqsimError as exc:
+            bad.append(f"case `{case.id}`: {exc}")
+            continue
+        wall = d.est_wall_seconds
+        total += wall or 0.0
+        shown = "n/a" if wall is None else f"~{wall / 60:.3g} min"
+        lines.append(
+            f"  {case.id}: ok (model {spec.model}, mode {spec.fluid.mode}, "
+            f"{d.simulated_time:.4g} s simulated, estimated wall {shown})"
+        )
+    if bad:
+        raise LiqsimError(
+            f"sweep `{path}`: {len(bad)} of {len(sweep.cases)} case(s) invalid. " + " ".join(bad)
+        )
+    typer.echo(
+        f"sweep {path}: {len(sweep.cases)} case(s), base {sweep.base}, results in {sweep.out_dir}"
+    )
+    for line in lines:
+        typer.echo(line)
+    typer.echo(f"  estimated wall time of all cases: ~{total / 3600:.3g} h")
+
+
 @app.command()
 @user_errors
 def validate(
     config: Annotated[Path, typer.Argument(help="Run spec (YAML).")],
     set_: SetOpt = None,
 ):
-    """Check a spec and its input files and print the numbers derived from them."""
+    """Check a spec and its input files and print the numbers derived from them.
+
+    A sweep spec (keys `base` and `cases` or `grid`) is checked case by case instead.
+    """
     from liqsim.config import derive, load_spec
     from liqsim.config.checks import warnings_for
-    from liqsim.config.loading import record_motions
+    from liqsim.config.loading import read_yaml, record_motions
     from liqsim.records import STANDARD_GRAVITY
 
+    data = read_yaml(config)
+    if "cases" in data or "grid" in data:
+        if set_:
+            raise LiqsimError(
+                f"`--set` applies to a run spec; `{config}` is a sweep spec (keys `base`, "
+                "`cases`/`grid`): put the override into its cases or its base spec."
+            )
+        _validate_sweep_file(config)
+        return
     spec = load_spec(config, set_)
     _check_run_inputs(spec)
     records = record_motions(spec)

@@ -325,6 +325,35 @@ def test_bad_sweep_specs_exit_2_naming_the_key(tmp_path, sweep, needle):
     assert res.exit_code == 2 and needle in res.output, res.output
 
 
+@pytest.mark.parametrize(
+    "sweep, needle",
+    [
+        ({"cases": {"a": {}}}, "base"),
+        ({"base": "missing.yaml", "cases": {"a": {}}}, "base"),
+        ({"base": "base.yaml", "cases": {"a": {"contact.frictionn": 0.3}}}, "contact.frictionn"),
+        ({"base": "base.yaml", "cases": {"a": {}, "b": {"fluid.mode": "wet"}}}, "'wet'"),
+    ],
+)
+def test_validate_checks_a_sweep_case_by_case(tmp_path, sweep, needle):
+    # `liqsim validate` on a sweep file checks its cases, instead of refusing the sweep keys
+    res = runner.invoke(app, ["validate", str(_sweep_files(tmp_path, sweep))])
+    _assert_clean(res, repr(sweep))
+    assert res.exit_code == 2 and needle in res.output, res.output
+    assert "Unknown key `cases`" not in res.output
+
+
+def test_validate_lists_every_valid_sweep_case(tmp_path):
+    sweep = {"base": "base.yaml", "cases": {"a": {"seed": 2}, "b": {"fluid.mode": "hpp"}}}
+    path = _sweep_files(tmp_path, sweep)
+    res = runner.invoke(app, ["validate", str(path)])
+    assert res.exit_code == 0, res.output
+    assert "2 case(s)" in res.output
+    assert "  a: ok" in res.output and "  b: ok (model dem, mode hpp" in res.output
+    # --set belongs to run specs: refused with the reason, not applied to some case
+    res = runner.invoke(app, ["validate", str(path), "--set", "seed=3"])
+    assert res.exit_code == 2 and "sweep spec" in res.output, res.output
+
+
 # --- input that used to pass `validate` (issue 14): the rule in docs/spec.md "Values" ------
 def _assert_refused(res, *needles: str) -> None:
     """Exit 2, one `error:` paragraph naming each needle (key, value), no traceback."""

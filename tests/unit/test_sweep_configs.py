@@ -78,6 +78,9 @@ def test_sweep_cases_validate(path):
     assert sweep.cases
     bad = {c.id: c.error for c in sweep.cases if c.error}
     assert not bad
+    listing = _validate(path)  # `liqsim validate` reads a sweep case by case
+    assert f"{len(sweep.cases)} case(s)" in listing.splitlines()[0]
+    assert all(f"  {c.id}: ok" in listing for c in sweep.cases)
     for case in sweep.cases:
         sets = [f"{k}={_scalar(v)}" for k, v in case.overrides.items()]
         _validate(sweep.base, sets)
