@@ -12,6 +12,10 @@
 # taller layer at the papers' phi0 liquefy, as scene B's 1.44 m one does?).
 # *_gt05: a tangential dashpot gamma_t = gamma/2 (LAMMPS's gran/hooke/history default; the
 # papers state none), in the preparation and the run.
+# *_hpp: f01_small and the two taller layers in hpp (no drainage limit): how fast does the
+# column compact when nothing holds the grains back, against u_szC (docs/packing.md)?
+# f01_small_sd1mm: grain diameters with a standard deviation of 1 mm instead of the papers'
+# 1 cm (the same truncation to 0.8-1.2 cm): is the size distribution's width the cause?
 # Cost: ~1 min a case here at softening 1e-2, ~8 min at full stiffness, ~1-4 min a packing.
 base: scene_a_ladder.yaml
 out_dir: ../runs/scene_a_packing_check
@@ -36,3 +40,7 @@ cases:
   f01_small_h056: {layer.width: 0.2, layer.height: 0.56, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
   f01_small_h084: {layer.width: 0.2, layer.height: 0.84, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2}
   f01_small_gt05: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, contact.tangential_damping_ratio: 0.5}
+  f01_small_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp}
+  f01_small_h056_hpp: {layer.width: 0.2, layer.height: 0.56, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp}
+  f01_small_h084_hpp: {layer.width: 0.2, layer.height: 0.84, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp}
+  f01_small_sd1mm: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, grains.diameter.std: 0.001}

@@ -5,7 +5,14 @@ prepared five ways, each shaken in dpp at Γ = 0.25 for 4 s at both amplitudes),
 prints one markdown table row per case: the packing's interior φ0 (the `liqsim prepare`
 statistic), the layer-mean porosity at the start and over the last 0.25 s, the settlement,
 the largest P'/σ0, the classification, the front velocity and the analysis' Δφ where a
-front was found, and the wall time.
+front was found, the column's compaction rate against u_szC, and the wall time.
+
+The column rate is the least-squares slope of the surface settlement from 0.1 s after the
+shaking starts to its end, over u_szC = (κ0/η)(1 − φ0)(ρs − ρf) g of the same layer (the
+file's `u_terminal`; `liqsim.analysis.study.column_rate_ratio`). A dpp column settling at a
+fraction of u_szC carries about that fraction of σ0 in P' (the drained relation,
+docs/physics.md §4); hpp shows how fast the packing compacts with no pore pressure at all
+(docs/packing.md).
 
     python scripts/packing_check.py [--report-only] [--runs-dir runs]
 """
@@ -21,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from liqsim.analysis import study
 from liqsim.output.packing_io import read_packing
 from liqsim.preparation import cached_packing_path, packing_key
 from liqsim.sweep import load_sweep
@@ -38,17 +46,18 @@ def table(out_dir: Path) -> list[str]:
     """Markdown rows for every case of the sweep (missing results say so)."""
     rows = {r["id"]: r for r in csv.DictReader((out_dir / "summary.csv").open())}
     lines = [
-        "| case | H (m) | deposition μ | row pitch | softening | γ (1/s) | γ_t/γ | k_t/k_n "
-        "| A (mm) "
-        "| interior φ0 | ⟨φ⟩ start → end | settlement (mm) | max P'/σ0 | classification "
-        "| front velocity (m/s) | Δφ | wall (s) |",
-        "|" + " --- |" * 17,
+        "| case | mode | H (m) | σ(d) (mm) | deposition μ | row pitch | softening | γ (1/s) "
+        "| γ_t/γ | k_t/k_n | A (mm) "
+        "| interior φ0 | ⟨φ⟩ start → end | settlement (mm) | column rate / u_szC | max P'/σ0 "
+        "| classification | front velocity (m/s) | Δφ | wall (s) |",
+        "|" + " --- |" * 20,
     ]
     for case in load_sweep(SWEEP).cases:
         spec, row = case.spec, rows.get(case.id, {})
         prep = spec.layer.preparation
         head = (
-            f"| {case.id} | {spec.layer.height:g} | {prep.deposition_friction:g} | "
+            f"| {case.id} | {spec.fluid.mode} | {spec.layer.height:g} | "
+            f"{1e3 * spec.grains.diameter.std:g} | {prep.deposition_friction:g} | "
             f"{prep.row_pitch:g} | "
             f"{spec.contact.softening:g} | {spec.contact.damping:.3g} | "
             f"{spec.contact.tangential_damping_ratio:g} | "
@@ -57,7 +66,7 @@ def table(out_dir: Path) -> list[str]:
         )
         result = out_dir / f"{case.id}.nc"
         if row.get("status") != "ok" or not result.is_file():
-            lines.append(head + "not run | | | | | | | |")
+            lines.append(head + "not run | | | | | | | | |")
             continue
         packing = cached_packing_path(packing_key(spec))
         phi0 = read_packing(packing)[1]["phi0_interior_mean"] if packing.is_file() else None
@@ -66,10 +75,16 @@ def table(out_dir: Path) -> list[str]:
             mean = ds.mean_porosity.values
             late = t >= t[-1] - 0.25
             start, end = float(mean[0]), float(np.mean(mean[late]))
+            ratio = study.column_rate_ratio(
+                t, ds.settlement.values, float(ds.attrs["event_start"]),
+                float(ds.attrs["event_end"]), float(ds.attrs["u_terminal"]),
+            )  # fmt: skip
         lines.append(
             head
             + (f"{phi0:.4f}" if phi0 is not None else "—")
             + f" | {start:.4f} → {end:.4f} | {_num(row, 'settlement', '.2f', 1e3)} | "
+            + ("—" if ratio is None else f"{ratio:.2f}")
+            + " | "
             f"{_num(row, 'max_pressure_ratio', '.2f')} | {row['classification']} | "
             f"{_num(row, 'front_velocity', '.3f')} | {_num(row, 'delta_phi', '.4f')} | "
             f"{_num(row, 'wall_seconds', '.0f')} |"

@@ -56,6 +56,7 @@ PAPER_DELTA_PHI = 0.005  # 0.434 -> 0.429 (docs/physics.md §5)
 COMPACTION_WINDOW = 0.25  # s, time mean of Δ⟨φ⟩ at the end of shaking
 TRANSMISSION_WINDOW = 1.0  # s, last second of shaking
 FRONT_CASE = "dpp_g250_s1"  # the reserve sweep's 10 s front run
+COLUMN_SPAN = 3.0  # the column rate's window: the first 3 s of shaking (the threshold runs')
 FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory (issue 11)
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance (issue 11)
 DRAINED_TOLERANCE = 0.10  # drained-relation slope within 1 ± this
@@ -145,6 +146,9 @@ def measure(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
         "t_from": rate.t_from,
         "u_terminal": rec.u_terminal,
         "rate_ratio": None if rate.rate is None else rate.rate / rec.u_terminal,
+        "column_ratio": study.column_rate_ratio(
+            rec.time, rec.settlement, t0, min(t1, t0 + COLUMN_SPAN), rec.u_terminal
+        ),
         "p_mid": study.midlayer_pressure_ratio(rec, t0, t1),
         "wall_seconds": float(ds.attrs.get("wall_seconds", math.nan)),
         "threads": float(ds.attrs.get("threads", math.nan)),
@@ -503,6 +507,74 @@ def rate_section(threshold: list[CaseResult]) -> list[str]:
         f"{_same_within_spread(stats[2], stats[1])}.",
         f"- Rising with κ0: {kappa}.",
     ]
+
+
+COLUMN_GAMMAS = (0.125, 0.15, 0.20, 0.25)
+
+
+def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> list[str]:
+    """The column's compaction rate over u_szC, hpp beside dpp: can the layer liquefy?"""
+    main = main_cases(threshold)
+    rows = []
+    for g in COLUMN_GAMMAS:
+        hpp = select(main, mode="hpp", gamma=g)
+        dpp = select(main, mode="dpp", gamma=g)
+        rows.append(
+            [
+                gamma_label(g),
+                "0.434 (seeds 1–3)",
+                group_stats(hpp, "column_ratio", ".2f"),
+                group_stats(hpp, "rate_ratio", ".2f"),
+                group_stats(dpp, "column_ratio", ".2f"),
+                group_stats(dpp, "p_mid", ".2f"),
+            ]
+        )
+    loose = {}
+    for g in (0.10, 0.25):
+        small = [c for c in reserve if c.settings.get("amplitude") == 4.31e-4]
+        hpp = select(small, mode="hpp", gamma=g)
+        dpp = select(small, mode="dpp", gamma=g)
+        phi0 = seed_stats([c.get("phi0") for c in hpp + dpp])[0]
+        loose[g] = (hpp, dpp)
+        rows.append(
+            [
+                gamma_label(g),
+                f"{fmt(phi0, '.3f')} (seed 1)",
+                group_stats(hpp, "column_ratio", ".2f"),
+                group_stats(hpp, "rate_ratio", ".2f"),
+                group_stats(dpp, "column_ratio", ".2f"),
+                group_stats(dpp, "p_mid", ".2f"),
+            ]
+        )
+    header = ["Γ", "φ0", "hpp column rate / u_szC", "hpp initial rate / u_szC",
+              "dpp column rate / u_szC", "dpp max P'/σ0 mid"]  # fmt: skip
+    dense_h = seed_stats([c.get("column_ratio") for c in select(main, mode="hpp", gamma=0.25)])
+    dense_d = seed_stats([c.get("column_ratio") for c in select(main, mode="dpp", gamma=0.25)])
+    loose_h = seed_stats([c.get("column_ratio") for c in loose[0.25][0]])
+    loose_p = seed_stats([c.get("p_mid") for c in loose[0.25][1]])
+    lines = [*table(header, rows), ""]
+    if None not in (dense_h[0], dense_d[0], loose_h[0], loose_p[0]):
+        bound = [c.get("relative") for c in select(main, mode="hpp", gamma=0.25)]
+        have = seed_stats(bound)[0]
+        dense_p = seed_stats([c.get("p_mid") for c in select(main, mode="dpp", gamma=0.25)])
+        dpp_rel = seed_stats([c.get("relative") for c in select(main, mode="dpp", gamma=0.25)])
+        lines += [
+            f"- At Γ = 0.25 and φ0 = 0.434 the dpp layers settle at {dense_d[0]:.2f} u_szC "
+            f"and carry P'/σ0 {dense_p[0]:.2f} at mid-depth: the drained relation ties the "
+            f"two. Shaken in hpp, the same packings compact at {dense_h[0]:.2f} u_szC: the "
+            "pore pressure speeds the compaction a little, not to u_szC.",
+            f"- From the looser packing the hpp column compacts at {loose_h[0]:.2f} u_szC "
+            f"and the dpp layer liquefies (max P'/σ0 {loose_p[0]:.2f} at mid-depth).",
+            "- A layer that liquefies settles at u_szC and so compacts by about 0.79% of φ0 "
+            "in 3 s (the bound under the Γ threshold table); the papers' hpp threshold "
+            '("compacts", above 1%) asks more than that. Here hpp compacts by '
+            f"{100 * have:.2f}% and dpp by {100 * dpp_rel[0]:.2f}%: both fall short by about "
+            "half. The hpp rows of the threshold table at Γ ≥ 0.20 and the missing dpp "
+            "liquefaction are one shortfall of this model's packing at φ0 = 0.434: it "
+            "compacts at about half the rate the papers' results imply. Taller columns at "
+            "the same φ0 reach P'/σ0 ≈ 1 (docs/packing.md).",
+        ]
+    return lines
 
 
 def reserve_section(cases: list[CaseResult]) -> list[str]:
@@ -971,6 +1043,22 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *rate_section(thr),
         "",
         *([f"![dpp initial rate and P'/σ0 against Γ]({FIGURES[4]})", ""] if has_rate else []),
+        "## Can the column liquefy? Its compaction rate against u_szC",
+        "",
+        "In the drained limit the grains settle at u_sz = (κ0/η) ∂P'/∂z (docs/physics.md "
+        "§4): a dpp column settling at a fraction of u_szC = (κ0/η)(1 − φ0)(ρs − ρf) g "
+        "carries about that fraction of σ0 in P', and a liquefied one settles at u_szC. "
+        "Liquefaction therefore needs a packing that compacts at u_szC; hpp, where no "
+        "drainage limit holds the grains back, shows how fast it compacts under the shaking "
+        "alone (in dpp the pore pressure, which lowers the contact forces, may speed it "
+        "up). **column "
+        "rate**: the least-squares slope of the surface settlement from 0.1 s into the "
+        f"shaking to {COLUMN_SPAN:g} s (or its end), over u_szC of the same layer "
+        "(`liqsim.analysis.study.column_rate_ratio`); the initial rate as defined above. "
+        "docs/packing.md applies the same measure to taller and differently prepared layers.",
+        "",
+        *column_section(thr, groups["reserve"]),
+        "",
         "## From a packing that liquefies (φ0 ≈ 0.441)",
         "",
         "The runs above start from packings at the papers' φ0 = 0.434 and, at Γ = 0.25, "

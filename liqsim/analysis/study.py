@@ -341,6 +341,25 @@ def transmission_ratio(
     return shear_wave_ratio(record, region, options)
 
 
+def column_rate_ratio(
+    time: np.ndarray, settlement: np.ndarray, t_start: float, t_end: float, u_terminal: float,
+    skip: float = 0.1,
+) -> float | None:  # fmt: skip
+    """The column's mean compaction rate over the shaking, in units of u_szC.
+
+    Least-squares slope of the surface settlement over [t_start + skip, t_end] (the first
+    `skip` seconds hold the start-up transient), divided by u_terminal = u_szC. In dpp the
+    drained relation u_sz = (κ0/η) ∂P'/∂z makes a column settling at a fraction of u_szC
+    carry about that fraction of σ0 in P', and a liquefied one settle at u_szC
+    (docs/physics.md §4); in hpp the ratio says how fast the packing compacts with no pore
+    pressure (docs/packing.md). None with fewer than two finite samples or u_terminal ≤ 0.
+    """
+    use = (time >= t_start + skip) & (time <= t_end) & np.isfinite(settlement)
+    if use.sum() < 2 or not u_terminal > 0.0:
+        return None
+    return float(np.polyfit(time[use], settlement[use], 1)[0]) / u_terminal
+
+
 @dataclass(frozen=True)
 class InitialRate:
     """Settlement rate at the start of compaction (m/s) and how it was measured."""

@@ -128,6 +128,24 @@ def test_initial_rate_from_the_onset_to_the_break_and_without_one():
     assert linear.rate == pytest.approx(r1, rel=1e-9)
 
 
+def test_column_rate_ratio_is_the_settlement_slope_over_u_terminal():
+    t = np.arange(401) * 0.01
+    u_c = 5.5e-4
+    # a start-up jump in the first 0.1 s, then 0.8 u_szC, plus a cycle-scale ripple
+    s = np.where(t < 0.1, 3e-4 * t / 0.1, 3e-4 + 0.8 * u_c * (t - 0.1))
+    s = s + 1e-6 * np.sin(2 * np.pi * 12 * t)
+    assert study.column_rate_ratio(t, s, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-3)
+    # the window is the shaking's: after t_end nothing counts
+    late = np.where(t > 3.0, s[300] + 5 * u_c * (t - 3.0), s)
+    assert study.column_rate_ratio(t, late, 0.0, 3.0, u_c) == pytest.approx(0.8, rel=1e-3)
+    assert study.column_rate_ratio(t, late, 0.0, 4.0, u_c) > 1.0
+    gaps = s.copy()
+    gaps[::3] = np.nan
+    assert study.column_rate_ratio(t, gaps, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-3)
+    assert study.column_rate_ratio(t, s, 0.0, 4.0, 0.0) is None
+    assert study.column_rate_ratio(t, s, 5.0, 6.0, u_c) is None
+
+
 def test_midlayer_pressure_ratio_and_none_in_hpp():
     sigma0 = np.linspace(1000.0, 0.0, NZ)
     time = np.arange(301) * 0.01
