@@ -195,15 +195,43 @@ def _check_run_inputs(spec) -> None:
         check_compatible(spec, state, Path(spec.layer.packing))
 
 
-def _validate_sweep_file(path: Path) -> None:
-    """`validate` for a sweep spec: every case's mode and cost estimate, or (exit 2, one
-    error paragraph) every invalid case with its reason."""
+def _checked_derive(spec):
+    """What `validate` computes for one spec: the start-of-run checks, the records, the
+    derived numbers and their warnings; returns (records, derived, warnings)."""
     from liqsim.config import derive
+    from liqsim.config.checks import warnings_for
     from liqsim.config.loading import record_motions
+
+    _check_run_inputs(spec)
+    records = record_motions(spec)
+    d = derive(spec, records=records)
+    return records, d, list(warnings_for(spec, d))
+
+
+# top-level keys that only a sweep spec has (docs/sweeps.md); a run spec has none of them
+SWEEP_ONLY_KEYS = ("base", "cases", "grid", "out_dir")
+
+
+def _is_sweep(data: dict) -> bool:
+    """A sweep spec names a base or cases; `grid` or `out_dir` alone count when no run-spec
+    section is there (a run spec with a stray `grid:` stays a run spec and is refused as
+    one)."""
+    from liqsim.config.schema import RunSpec
+
+    if "base" in data or "cases" in data:
+        return True
+    return any(k in data for k in SWEEP_ONLY_KEYS) and not any(
+        k in data for k in RunSpec.model_fields
+    )
+
+
+def _validate_sweep_file(path: Path) -> None:
+    """`validate` for a sweep spec: every case's mode, cost estimate and warnings, or (exit
+    2, one error paragraph) every invalid case with its reason."""
     from liqsim.sweep import load_sweep
 
     sweep = load_sweep(path)
-    lines, bad = [], []
+    lines, bad, warned = [], [], []
     total = 0.0
     for case in sweep.cases:
         if case.spec is None:
@@ -211,18 +239,17 @@ def _validate_sweep_file(path: Path) -> None:
             continue
         spec = case.spec
         try:
-            _check_run_inputs(spec)
-            d = derive(spec, records=record_motions(spec))
+            _, d, warns = _checked_derive(spec)
         except LiqsimError as exc:
             bad.append(f"case `{case.id}`: {exc}")
             continue
-        wall = d.est_wall_seconds
-        total += wall or 0.0
-        shown = "n/a" if wall is None else f"~{wall / 60:.3g} min"
+        total += d.est_wall_seconds
         lines.append(
             f"  {case.id}: ok (model {spec.model}, mode {spec.fluid.mode}, "
-            f"{d.simulated_time:.4g} s simulated, estimated wall {shown})"
+            f"{d.simulated_time:.4g} s simulated, estimated wall ~{d.est_wall_seconds / 60:.3g}"
+            " min)"
         )
+        warned += [f"case `{case.id}`: {w}" for w in warns]
     if bad:
         raise LiqsimError(
             f"sweep `{path}`: {len(bad)} of {len(sweep.cases)} case(s) invalid. " + " ".join(bad)
@@ -233,6 +260,8 @@ def _validate_sweep_file(path: Path) -> None:
     for line in lines:
         typer.echo(line)
     typer.echo(f"  estimated wall time of all cases: ~{total / 3600:.3g} h")
+    for w in warned:
+        typer.echo(f"warning: {w}", err=True)
 
 
 @app.command()
@@ -243,15 +272,14 @@ def validate(
 ):
     """Check a spec and its input files and print the numbers derived from them.
 
-    A sweep spec (keys `base` and `cases` or `grid`) is checked case by case instead.
+    A sweep spec (keys `base`, `cases` or `grid`) is checked case by case instead.
     """
-    from liqsim.config import derive, load_spec
-    from liqsim.config.checks import warnings_for
-    from liqsim.config.loading import read_yaml, record_motions
+    from liqsim.config import load_spec
+    from liqsim.config.loading import read_yaml
     from liqsim.records import STANDARD_GRAVITY
 
     data = read_yaml(config)
-    if "cases" in data or "grid" in data:
+    if _is_sweep(data):
         if set_:
             raise LiqsimError(
                 f"`--set` applies to a run spec; `{config}` is a sweep spec (keys `base`, "
@@ -260,9 +288,7 @@ def validate(
         _validate_sweep_file(config)
         return
     spec = load_spec(config, set_)
-    _check_run_inputs(spec)
-    records = record_motions(spec)
-    d = derive(spec, records=records)
+    records, d, warns = _checked_derive(spec)
     typer.echo(f"spec {config}: ok ({spec.name}, model {spec.model}, mode {spec.fluid.mode})")
     if spec.model == "dem":
         from liqsim.config.fidelity import validate_lines
@@ -318,7 +344,7 @@ def validate(
     for label, value, unit in rows:
         shown = "n/a" if value is None else (f"{value:.4g}" if isinstance(value, float) else value)
         typer.echo(f"  {label:<36} {shown} {unit}".rstrip())
-    for w in warnings_for(spec, d):
+    for w in warns:
         typer.echo(f"warning: {w}", err=True)
 
 

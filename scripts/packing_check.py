@@ -7,12 +7,9 @@ statistic), the layer-mean porosity at the start and over the last 0.25 s, the s
 the largest P'/σ0, the classification, the front velocity and the analysis' Δφ where a
 front was found, the column's compaction rate against u_szC, and the wall time.
 
-The column rate is the least-squares slope of the surface settlement from 0.1 s after the
-shaking starts to its end, over u_szC = (κ0/η)(1 − φ0)(ρs − ρf) g of the same layer (the
-file's `u_terminal`; `liqsim.analysis.study.column_rate_ratio`). A dpp column settling at a
-fraction of u_szC carries about that fraction of σ0 in P' (the drained relation,
-docs/physics.md §4); hpp shows how fast the packing compacts with no pore pressure at all
-(docs/packing.md).
+The column rate is the mean settlement rate from 0.1 s to 3 s into the shaking over the
+layer's u_szC (`liqsim.analysis.study.column_rate_ratio`, the scene A report's measure;
+docs/packing.md says what it shows).
 
     python scripts/packing_check.py [--report-only] [--runs-dir runs]
 """
@@ -21,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -75,10 +73,10 @@ def table(out_dir: Path) -> list[str]:
             mean = ds.mean_porosity.values
             late = t >= t[-1] - 0.25
             start, end = float(mean[0]), float(np.mean(mean[late]))
-            ratio = study.column_rate_ratio(
-                t, ds.settlement.values, float(ds.attrs["event_start"]),
-                float(ds.attrs["event_end"]), float(ds.attrs["u_terminal"]),
-            )  # fmt: skip
+            t0 = float(ds.attrs.get("event_start", t[0]))
+            t1 = min(float(ds.attrs.get("event_end", t[-1])), t0 + study.COLUMN_SPAN)
+            u_c = float(ds.attrs.get("u_terminal", math.nan))
+            ratio = study.column_rate_ratio(t, ds.settlement.values, t0, t1, u_c)
         lines.append(
             head
             + (f"{phi0:.4f}" if phi0 is not None else "—")

@@ -56,7 +56,6 @@ PAPER_DELTA_PHI = 0.005  # 0.434 -> 0.429 (docs/physics.md §5)
 COMPACTION_WINDOW = 0.25  # s, time mean of Δ⟨φ⟩ at the end of shaking
 TRANSMISSION_WINDOW = 1.0  # s, last second of shaking
 FRONT_CASE = "dpp_g250_s1"  # the reserve sweep's 10 s front run
-COLUMN_SPAN = 3.0  # the column rate's window: the first 3 s of shaking (the threshold runs')
 FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory (issue 11)
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance (issue 11)
 DRAINED_TOLERANCE = 0.10  # drained-relation slope within 1 ± this
@@ -147,7 +146,7 @@ def measure(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
         "u_terminal": rec.u_terminal,
         "rate_ratio": None if rate.rate is None else rate.rate / rec.u_terminal,
         "column_ratio": study.column_rate_ratio(
-            rec.time, rec.settlement, t0, min(t1, t0 + COLUMN_SPAN), rec.u_terminal
+            rec.time, rec.settlement, t0, min(t1, t0 + study.COLUMN_SPAN), rec.u_terminal
         ),
         "p_mid": study.midlayer_pressure_ratio(rec, t0, t1),
         "wall_seconds": float(ds.attrs.get("wall_seconds", math.nan)),
@@ -366,24 +365,33 @@ def agreement_lines(cases: list[CaseResult]) -> list[str]:
     return lines
 
 
-def drained_bound_lines(cases: list[CaseResult]) -> list[str]:
-    """The most a drained dpp layer can compact in the shaking time: settling at u_szC."""
-    dpp = [c for c in main_cases(cases) if c.ok and c.settings.get("mode") == "dpp"]
-    if not dpp:
-        return []
+def drained_bound(cases: list[CaseResult]) -> list[float]:
+    """Per dpp threshold file: Δ⟨φ⟩/φ0 of a layer whose surface settles at u_szC for the
+    whole shaking, (1 − ⟨φ⟩0) u_szC T/(H0 − u_szC T)/φ0 (the most a drained layer compacts)."""
     keys = ("u_terminal", "simulated", "mean_phi0", "h0", "phi0")
-    dpp = [c for c in dpp if all(c.get(k) is not None for k in keys)]
-    if not dpp:
-        return []
+    dpp = [c for c in main_cases(cases) if c.ok and c.settings.get("mode") == "dpp"]
     bound = []
     for c in dpp:
-        s = c.get("u_terminal") * c.get("simulated")
-        bound.append((1 - c.get("mean_phi0")) * s / (c.get("h0") - s) / c.get("phi0"))
+        if all(c.get(k) is not None for k in keys):
+            s = c.get("u_terminal") * c.get("simulated")
+            bound.append((1 - c.get("mean_phi0")) * s / (c.get("h0") - s) / c.get("phi0"))
+    return bound
+
+
+def _bound_text(bound: list[float]) -> str:
     lo, hi = f"{100 * min(bound):.3g}", f"{100 * max(bound):.3g}"
+    return f"{lo if lo == hi else f'{lo}–{hi}'}%"
+
+
+def drained_bound_lines(cases: list[CaseResult]) -> list[str]:
+    """The most a drained dpp layer can compact in the shaking time: settling at u_szC."""
+    bound = drained_bound(cases)
+    if not bound:
+        return []
     return [
         "- Bound in dpp: a layer whose surface settles at u_szC for the whole shaking "
         "compacts by Δ⟨φ⟩/φ0 = (1 − ⟨φ⟩0) u_szC T/(H0 − u_szC T)/φ0 = "
-        f"{lo if lo == hi else f'{lo}–{hi}'}% (the dpp files' u_terminal, H0, φ0 "
+        f"{_bound_text(bound)} (the dpp files' u_terminal, H0, φ0 "
         "and shaking time T), so the 1% line can be crossed in dpp only by a faster "
         "settlement than the drained theory allows; the dpp rate table below measures the "
         "compaction against u_szC instead.",
@@ -510,70 +518,96 @@ def rate_section(threshold: list[CaseResult]) -> list[str]:
 
 
 COLUMN_GAMMAS = (0.125, 0.15, 0.20, 0.25)
+COLUMN_KEYS = ("column_ratio", "rate_ratio", "column_ratio", "p_mid")  # hpp, hpp, dpp, dpp
+
+
+def _column_row(label: str, phi0: str, hpp: list, dpp: list) -> list[str]:
+    keys = zip(COLUMN_KEYS, (hpp, hpp, dpp, dpp), strict=True)
+    return [label, phi0, *(group_stats(group, key, ".2f") for key, group in keys)]
+
+
+SINGLE_RUN_MARGIN = 0.25  # without seed spreads, a difference counts beyond 25%
+
+
+def _limited_by(hpp: tuple, dpp: tuple) -> str | None:
+    """What limits the dpp compaction: the packing (dpp within 2 × the combined seed spread
+    of hpp; for single runs, within SINGLE_RUN_MARGIN of it), the drainage (hpp faster) or
+    neither (the pore pressure speeds it up); None without numbers."""
+    if hpp[0] is None or dpp[0] is None:
+        return None
+    if hpp[1] is None or dpp[1] is None:
+        margin = SINGLE_RUN_MARGIN * max(abs(hpp[0]), abs(dpp[0]))
+    else:
+        margin = 2 * math.hypot(hpp[1], dpp[1])
+    if hpp[0] - dpp[0] > margin:
+        return "drainage"
+    if dpp[0] - hpp[0] > margin:
+        return "pore pressure"
+    return "packing"
 
 
 def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> list[str]:
-    """The column's compaction rate over u_szC, hpp beside dpp: can the layer liquefy?"""
+    """The column's compaction rate over u_szC, hpp beside dpp: what limits it?"""
     main = main_cases(threshold)
     rows = []
     for g in COLUMN_GAMMAS:
-        hpp = select(main, mode="hpp", gamma=g)
-        dpp = select(main, mode="dpp", gamma=g)
-        rows.append(
-            [
-                gamma_label(g),
-                "0.434 (seeds 1–3)",
-                group_stats(hpp, "column_ratio", ".2f"),
-                group_stats(hpp, "rate_ratio", ".2f"),
-                group_stats(dpp, "column_ratio", ".2f"),
-                group_stats(dpp, "p_mid", ".2f"),
-            ]
-        )
-    loose = {}
+        hpp, dpp = select(main, mode="hpp", gamma=g), select(main, mode="dpp", gamma=g)
+        rows.append(_column_row(gamma_label(g), "0.434 (seeds 1–3)", hpp, dpp))
+    small = [c for c in reserve if c.settings.get("amplitude") == 4.31e-4]
     for g in (0.10, 0.25):
-        small = [c for c in reserve if c.settings.get("amplitude") == 4.31e-4]
-        hpp = select(small, mode="hpp", gamma=g)
-        dpp = select(small, mode="dpp", gamma=g)
+        hpp, dpp = select(small, mode="hpp", gamma=g), select(small, mode="dpp", gamma=g)
         phi0 = seed_stats([c.get("phi0") for c in hpp + dpp])[0]
-        loose[g] = (hpp, dpp)
-        rows.append(
-            [
-                gamma_label(g),
-                f"{fmt(phi0, '.3f')} (seed 1)",
-                group_stats(hpp, "column_ratio", ".2f"),
-                group_stats(hpp, "rate_ratio", ".2f"),
-                group_stats(dpp, "column_ratio", ".2f"),
-                group_stats(dpp, "p_mid", ".2f"),
-            ]
-        )
+        rows.append(_column_row(gamma_label(g), f"{fmt(phi0, '.3f')} (seed 1)", hpp, dpp))
     header = ["Γ", "φ0", "hpp column rate / u_szC", "hpp initial rate / u_szC",
               "dpp column rate / u_szC", "dpp max P'/σ0 mid"]  # fmt: skip
-    dense_h = seed_stats([c.get("column_ratio") for c in select(main, mode="hpp", gamma=0.25)])
-    dense_d = seed_stats([c.get("column_ratio") for c in select(main, mode="dpp", gamma=0.25)])
-    loose_h = seed_stats([c.get("column_ratio") for c in loose[0.25][0]])
-    loose_p = seed_stats([c.get("p_mid") for c in loose[0.25][1]])
     lines = [*table(header, rows), ""]
-    if None not in (dense_h[0], dense_d[0], loose_h[0], loose_p[0]):
-        bound = [c.get("relative") for c in select(main, mode="hpp", gamma=0.25)]
-        have = seed_stats(bound)[0]
-        dense_p = seed_stats([c.get("p_mid") for c in select(main, mode="dpp", gamma=0.25)])
-        dpp_rel = seed_stats([c.get("relative") for c in select(main, mode="dpp", gamma=0.25)])
-        lines += [
-            f"- At Γ = 0.25 and φ0 = 0.434 the dpp layers settle at {dense_d[0]:.2f} u_szC "
-            f"and carry P'/σ0 {dense_p[0]:.2f} at mid-depth: the drained relation ties the "
-            f"two. Shaken in hpp, the same packings compact at {dense_h[0]:.2f} u_szC: the "
-            "pore pressure speeds the compaction a little, not to u_szC.",
-            f"- From the looser packing the hpp column compacts at {loose_h[0]:.2f} u_szC "
-            f"and the dpp layer liquefies (max P'/σ0 {loose_p[0]:.2f} at mid-depth).",
-            "- A layer that liquefies settles at u_szC and so compacts by about 0.79% of φ0 "
-            "in 3 s (the bound under the Γ threshold table); the papers' hpp threshold "
-            '("compacts", above 1%) asks more than that. Here hpp compacts by '
-            f"{100 * have:.2f}% and dpp by {100 * dpp_rel[0]:.2f}%: both fall short by about "
-            "half. The hpp rows of the threshold table at Γ ≥ 0.20 and the missing dpp "
-            "liquefaction are one shortfall of this model's packing at φ0 = 0.434: it "
-            "compacts at about half the rate the papers' results imply. Taller columns at "
-            "the same φ0 reach P'/σ0 ≈ 1 (docs/packing.md).",
-        ]
+
+    def stats(cases: list, mode: str, key: str) -> tuple:
+        return seed_stats([c.get(key) for c in select(cases, mode=mode, gamma=0.25)])
+
+    dense_h, dense_d = stats(main, "hpp", "column_ratio"), stats(main, "dpp", "column_ratio")
+    dense_p = stats(main, "dpp", "p_mid")
+    dense = _limited_by(dense_h, dense_d)
+    says = {
+        "packing": "the dpp compaction is limited by the packing, not by the drainage: it "
+        "compacts as it does with no pore pressure at all",
+        "drainage": "the dpp compaction is limited by the drainage: the packing alone "
+        "compacts faster than the fluid lets it",
+        "pore pressure": "the pore pressure speeds the compaction beyond the packing's own",
+    }
+    if dense is not None:
+        lines.append(
+            f"- Γ = 0.25, φ0 = 0.434: dpp {dense_d[0]:.2f}, hpp {dense_h[0]:.2f} u_szC "
+            f"(within 2 × the combined seed spread: {'yes' if dense == 'packing' else 'no'}): "
+            f"{says[dense]}. The dpp layers carry P'/σ0 {dense_p[0]:.2f} at mid-depth."
+        )
+    for g in (0.10, 0.25):
+        hpp, dpp = select(small, mode="hpp", gamma=g), select(small, mode="dpp", gamma=g)
+        loose_h = seed_stats([c.get("column_ratio") for c in hpp])
+        loose_d = seed_stats([c.get("column_ratio") for c in dpp])
+        loose_p = seed_stats([c.get("p_mid") for c in dpp])[0]
+        loose = _limited_by(loose_h, loose_d)
+        if loose is not None and loose_p is not None:
+            lines.append(
+                f"- Γ = {gamma_label(g)}, the looser packing: hpp {loose_h[0]:.2f}, dpp "
+                f"{loose_d[0]:.2f} u_szC (single runs, compared within "
+                f"{SINGLE_RUN_MARGIN:.0%}): {says[loose]}; P'/σ0 reaches {loose_p:.2f}."
+            )
+    lines.append(
+        "- The papers find the dpp compaction above the threshold drainage-limited: its "
+        "rate set by κ0, not by A, f or Γ (docs/physics.md §5; the rate table above)."
+    )
+    bound = drained_bound(threshold)
+    have = stats(main, "hpp", "relative")[0]
+    dpp_rel = stats(main, "dpp", "relative")[0]
+    if bound and have is not None and dpp_rel is not None:
+        lines.append(
+            "- A layer that liquefies settles at u_szC and so compacts by "
+            f"{_bound_text(bound)} of φ0 in the 3 s (the bound under the Γ threshold table), "
+            'below the papers\' 1% line for "compacts"; here, at Γ = 0.25, hpp compacts by '
+            f"{100 * have:.2f}% ({have / min(bound):.2f} of the bound) and dpp by "
+            f"{100 * dpp_rel:.2f}% ({dpp_rel / min(bound):.2f})."
+        )
     return lines
 
 
@@ -1043,19 +1077,17 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *rate_section(thr),
         "",
         *([f"![dpp initial rate and P'/σ0 against Γ]({FIGURES[4]})", ""] if has_rate else []),
-        "## Can the column liquefy? Its compaction rate against u_szC",
+        "## What limits the compaction: the packing or the drainage?",
         "",
-        "In the drained limit the grains settle at u_sz = (κ0/η) ∂P'/∂z (docs/physics.md "
-        "§4): a dpp column settling at a fraction of u_szC = (κ0/η)(1 − φ0)(ρs − ρf) g "
-        "carries about that fraction of σ0 in P', and a liquefied one settles at u_szC. "
-        "Liquefaction therefore needs a packing that compacts at u_szC; hpp, where no "
-        "drainage limit holds the grains back, shows how fast it compacts under the shaking "
-        "alone (in dpp the pore pressure, which lowers the contact forces, may speed it "
-        "up). **column "
-        "rate**: the least-squares slope of the surface settlement from 0.1 s into the "
-        f"shaking to {COLUMN_SPAN:g} s (or its end), over u_szC of the same layer "
+        "A liquefied column settles at u_szC = (κ0/η)(1 − φ0)(ρs − ρf) g, the drained "
+        "theory's terminal velocity (docs/physics.md §4). hpp, with no pore pressure, "
+        "shows how fast a packing compacts under the shaking alone; where dpp compacts "
+        "more slowly than that, the drainage limits it. **column rate**: the mean "
+        "settlement rate from 0.1 s into the shaking to "
+        f"{study.COLUMN_SPAN:g} s (or its end), over u_szC of the same layer "
         "(`liqsim.analysis.study.column_rate_ratio`); the initial rate as defined above. "
-        "docs/packing.md applies the same measure to taller and differently prepared layers.",
+        "docs/packing.md applies the same measure to taller and differently prepared "
+        "layers.",
         "",
         *column_section(thr, groups["reserve"]),
         "",

@@ -341,23 +341,32 @@ def transmission_ratio(
     return shear_wave_ratio(record, region, options)
 
 
+# the column rate's span: the first 3 s of shaking, the threshold study's whole shaking
+COLUMN_SPAN = 3.0
+
+
 def column_rate_ratio(
     time: np.ndarray, settlement: np.ndarray, t_start: float, t_end: float, u_terminal: float,
     skip: float = 0.1,
 ) -> float | None:  # fmt: skip
-    """The column's mean compaction rate over the shaking, in units of u_szC.
+    """A column's mean settlement rate over [t_start + skip, t_end], in units of u_szC.
 
-    Least-squares slope of the surface settlement over [t_start + skip, t_end] (the first
-    `skip` seconds hold the start-up transient), divided by u_terminal = u_szC. In dpp the
-    drained relation u_sz = (κ0/η) ∂P'/∂z makes a column settling at a fraction of u_szC
-    carry about that fraction of σ0 in P', and a liquefied one settle at u_szC
-    (docs/physics.md §4); in hpp the ratio says how fast the packing compacts with no pore
-    pressure (docs/packing.md). None with fewer than two finite samples or u_terminal ≤ 0.
+    The settlement gained over the span (interpolated at its ends, as `settlement_budget`
+    reads it) over the span's length, divided by u_terminal = u_szC; the first `skip`
+    seconds hold the start-up transient. What the ratio says in dpp and in hpp:
+    docs/packing.md ("What a liquefying layer needs"). None when the samples do not cover
+    the span, with fewer than two finite samples, or without a finite u_terminal > 0.
     """
-    use = (time >= t_start + skip) & (time <= t_end) & np.isfinite(settlement)
-    if use.sum() < 2 or not u_terminal > 0.0:
+    t = np.asarray(time, dtype=float)
+    s = np.asarray(settlement, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(s)
+    t_a = t_start + skip
+    if ok.sum() < 2 or not t_a < t_end or not (math.isfinite(u_terminal) and u_terminal > 0.0):
         return None
-    return float(np.polyfit(time[use], settlement[use], 1)[0]) / u_terminal
+    if t[ok].min() > t_a or t[ok].max() < t_end:  # no extrapolation
+        return None
+    s_a, s_b = np.interp([t_a, t_end], t[ok], s[ok])
+    return float(s_b - s_a) / (t_end - t_a) / u_terminal
 
 
 @dataclass(frozen=True)

@@ -330,8 +330,12 @@ def test_bad_sweep_specs_exit_2_naming_the_key(tmp_path, sweep, needle):
     [
         ({"cases": {"a": {}}}, "base"),
         ({"base": "missing.yaml", "cases": {"a": {}}}, "base"),
+        ({"base": "base.yaml"}, "cases"),
+        ({"base": "base.yaml", "case": {"a": {}}}, "case"),
         ({"base": "base.yaml", "cases": {"a": {"contact.frictionn": 0.3}}}, "contact.frictionn"),
         ({"base": "base.yaml", "cases": {"a": {}, "b": {"fluid.mode": "wet"}}}, "'wet'"),
+        ({"base": "base.yaml", "cases": {"a": {"fluid.linear_solver": "nosuch"}}}, "nosuch"),
+        ({"base": "base.yaml", "grid": {"fluid.mode": ["hpp", "wet"]}}, "'wet'"),
     ],
 )
 def test_validate_checks_a_sweep_case_by_case(tmp_path, sweep, needle):
@@ -342,6 +346,36 @@ def test_validate_checks_a_sweep_case_by_case(tmp_path, sweep, needle):
     assert "Unknown key `cases`" not in res.output
 
 
+def test_validate_names_every_invalid_sweep_case(tmp_path):
+    sweep = {
+        "base": "base.yaml",
+        "cases": {"a": {"seed": 2}, "b": {"contact.knn": 1.0}, "c": {"fluid.mode": "wet"}},
+    }
+    res = runner.invoke(app, ["validate", str(_sweep_files(tmp_path, sweep))])
+    _assert_clean(res, repr(sweep))
+    assert res.exit_code == 2, res.output
+    assert "2 of 3 case(s) invalid" in res.output
+    assert "case `b`" in res.output and "contact.knn" in res.output
+    assert "case `c`" in res.output and "'wet'" in res.output
+
+
+def test_validate_a_run_spec_with_a_stray_grid_key_stays_a_run_spec(tmp_path):
+    cfg = tmp_path / "spec.yaml"
+    cfg.write_text(yaml.safe_dump({**tiny_spec_dict(), "grid": {"seed": [1, 2]}}))
+    res = runner.invoke(app, ["validate", str(cfg)])
+    _assert_clean(res, "stray grid")
+    assert res.exit_code == 2 and "Unknown key `grid`" in res.output, res.output
+    assert "in sweep" not in res.output
+
+
+def test_validate_warns_per_sweep_case(tmp_path):
+    sweep = {"base": "base.yaml", "cases": {"a": {}, "b": {"time.dt_factor": 0.3}}}
+    res = runner.invoke(app, ["validate", str(_sweep_files(tmp_path, sweep))])
+    assert res.exit_code == 0, res.output
+    warnings = [line for line in res.output.splitlines() if line.startswith("warning:")]
+    assert warnings and all("case `b`" in w for w in warnings), res.output
+
+
 def test_validate_lists_every_valid_sweep_case(tmp_path):
     sweep = {"base": "base.yaml", "cases": {"a": {"seed": 2}, "b": {"fluid.mode": "hpp"}}}
     path = _sweep_files(tmp_path, sweep)
@@ -349,6 +383,9 @@ def test_validate_lists_every_valid_sweep_case(tmp_path):
     assert res.exit_code == 0, res.output
     assert "2 case(s)" in res.output
     assert "  a: ok" in res.output and "  b: ok (model dem, mode hpp" in res.output
+    grid = _sweep_files(tmp_path, {"base": "base.yaml", "grid": {"seed": [1, 2, 3]}})
+    res = runner.invoke(app, ["validate", str(grid)])
+    assert res.exit_code == 0 and "3 case(s)" in res.output, res.output
     # --set belongs to run specs: refused with the reason, not applied to some case
     res = runner.invoke(app, ["validate", str(path), "--set", "seed=3"])
     assert res.exit_code == 2 and "sweep spec" in res.output, res.output

@@ -128,22 +128,30 @@ def test_initial_rate_from_the_onset_to_the_break_and_without_one():
     assert linear.rate == pytest.approx(r1, rel=1e-9)
 
 
-def test_column_rate_ratio_is_the_settlement_slope_over_u_terminal():
+def test_column_rate_ratio_is_the_mean_settlement_rate_over_u_terminal():
     t = np.arange(401) * 0.01
     u_c = 5.5e-4
-    # a start-up jump in the first 0.1 s, then 0.8 u_szC, plus a cycle-scale ripple
+    # a start-up jump in the first 0.1 s, then 0.8 u_szC
     s = np.where(t < 0.1, 3e-4 * t / 0.1, 3e-4 + 0.8 * u_c * (t - 0.1))
-    s = s + 1e-6 * np.sin(2 * np.pi * 12 * t)
-    assert study.column_rate_ratio(t, s, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-3)
-    # the window is the shaking's: after t_end nothing counts
+    assert study.column_rate_ratio(t, s, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-9)
+    # the window is the shaking's: what happens after t_end does not count
     late = np.where(t > 3.0, s[300] + 5 * u_c * (t - 3.0), s)
-    assert study.column_rate_ratio(t, late, 0.0, 3.0, u_c) == pytest.approx(0.8, rel=1e-3)
+    assert study.column_rate_ratio(t, late, 0.0, 3.0, u_c) == pytest.approx(0.8, rel=1e-9)
     assert study.column_rate_ratio(t, late, 0.0, 4.0, u_c) > 1.0
+    # an S-shaped settlement: slow, fast, slow. The mean rate is the settlement over the
+    # span's length (a least-squares slope would weigh the fast middle more)
+    sig = 1e-3 / (1.0 + np.exp(-(t - 2.0) / 0.2))
+    mean = (np.interp(3.5, t, sig) - np.interp(0.6, t, sig)) / 2.9 / u_c
+    slope = np.polyfit(t[(t >= 0.6) & (t <= 3.5)], sig[(t >= 0.6) & (t <= 3.5)], 1)[0] / u_c
+    got = study.column_rate_ratio(t, sig, 0.5, 3.5, u_c)
+    assert got == pytest.approx(mean, rel=1e-9) and abs(got - slope) > 0.05 * slope
     gaps = s.copy()
     gaps[::3] = np.nan
-    assert study.column_rate_ratio(t, gaps, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-3)
+    assert study.column_rate_ratio(t, gaps, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-9)
     assert study.column_rate_ratio(t, s, 0.0, 4.0, 0.0) is None
-    assert study.column_rate_ratio(t, s, 5.0, 6.0, u_c) is None
+    assert study.column_rate_ratio(t, s, 0.0, 4.0, math.inf) is None
+    assert study.column_rate_ratio(t, s, 5.0, 6.0, u_c) is None  # beyond the samples
+    assert study.column_rate_ratio(t, s, 0.0, 0.05, u_c) is None  # span shorter than skip
 
 
 def test_midlayer_pressure_ratio_and_none_in_hpp():
@@ -283,3 +291,32 @@ def test_settlement_budget_splits_at_the_front_fit():
     gappy[300:310] = np.nan  # missing samples are skipped, as the mass balance skips them
     b2 = study.settlement_budget(t, gappy, 0.0, 2.0, 6.0, 10.0)
     assert b2.during == pytest.approx(b.during, abs=1e-3) and np.isfinite(b2.rate_during)
+
+
+def _case(mode, gamma, column, p_mid=None, relative=None, amplitude=4.31e-4, seed=1):
+    c = repro.CaseResult("threshold", f"{mode}_{gamma}_{seed}", Path("x.nc"),
+                         {"mode": mode, "gamma": gamma, "amplitude": amplitude,
+                          "kappa0": 6.1e-11})  # fmt: skip
+    c.status = "ok"
+    c.metrics = {"column_ratio": column, "rate_ratio": column, "p_mid": p_mid,
+                 "relative": relative, "phi0": 0.434}  # fmt: skip
+    return c
+
+
+def test_what_limits_the_compaction_follows_the_numbers():
+    # seeds: within 2 x the combined spread -> the packing; beyond it -> drainage / pressure
+    assert repro._limited_by((0.59, 0.13, 3), (0.52, 0.02, 3)) == "packing"
+    assert repro._limited_by((1.0, 0.05, 3), (0.6, 0.05, 3)) == "drainage"
+    assert repro._limited_by((0.3, 0.05, 3), (0.7, 0.05, 3)) == "pore pressure"
+    # single runs: 25% of the larger
+    assert repro._limited_by((1.64, None, 1), (0.94, None, 1)) == "drainage"
+    assert repro._limited_by((1.0, None, 1), (0.9, None, 1)) == "packing"
+    assert repro._limited_by((None, None, 0), (0.9, None, 1)) is None
+    # the section's sentences carry the numbers and the verdicts of the cases given
+    thr = [_case("hpp", 0.25, v, relative=0.004) for v in (0.5, 0.6, 0.7)]
+    thr += [_case("dpp", 0.25, v, p_mid=0.64, relative=0.0038) for v in (0.50, 0.52, 0.54)]
+    loose = [_case("hpp", 0.25, 1.64), _case("dpp", 0.25, 0.94, p_mid=0.98)]
+    text = "\n".join(repro.column_section(thr, loose))
+    assert "dpp 0.52, hpp 0.60 u_szC" in text and "limited by the packing" in text
+    assert "hpp 1.64, dpp 0.94" in text and "limited by the drainage" in text
+    assert "P'/σ0 reaches 0.98" in text
