@@ -64,6 +64,8 @@ log = logging.getLogger(__name__)
 UNTIL_TIME_LIMIT = 100.0
 # samples buffered before they are appended to the result file's working copy
 FLUSH_SAMPLES = 50
+# wall seconds between a sweep case's progress lines (`progress_label`)
+SWEEP_LOG_EVERY = 300.0
 
 
 @dataclass
@@ -89,6 +91,9 @@ class Simulation(CheckpointMixin):
         No progress display and no log lines.
     resume : bool
         Continue from the checkpoint beside the result file instead of starting over.
+    progress_label : str, optional
+        Log progress lines prefixed with this label every `SWEEP_LOG_EVERY` wall seconds,
+        even when `quiet` (a sweep case: its id).
     """
 
     def __init__(
@@ -97,12 +102,14 @@ class Simulation(CheckpointMixin):
         out_path: str | Path | None = None,
         quiet: bool = False,
         resume: bool = False,
+        progress_label: str | None = None,
     ):
         self.spec = spec
         self.out_path = Path(out_path or spec.output.path)
         self.checkpoint_path = checkpoint_path(self.out_path)
         self.quiet = quiet
         self.resume = resume
+        self.progress_label = progress_label
         self.callbacks: list[Callback] = []
         self.say: Callable[[str], None] = (lambda m: None) if quiet else stderr_line
         self.n_checkpoints = 0
@@ -263,7 +270,12 @@ class Simulation(CheckpointMixin):
             _event_steps(ev, model.dt, rec) for ev, rec in zip(spec.shaking, records, strict=True)
         ]
         self._event_attrs(records)
-        self.progress = Progress(sum(plan), model.dt, quiet=self.quiet)
+        if self.progress_label is None:
+            self.progress = Progress(sum(plan), model.dt, quiet=self.quiet)
+        else:
+            self.progress = Progress(
+                sum(plan), model.dt, label=self.progress_label, log_every=SWEEP_LOG_EVERY
+            )
         self._wall_start = wallclock.perf_counter()
         self._wall_before = 0.0
         if ckpt is not None:
@@ -392,6 +404,7 @@ def run(
     out_path: str | Path | None = None,
     quiet: bool = False,
     resume: bool = False,
+    progress_label: str | None = None,
 ) -> Path:
     """Run `spec` and write its result file; returns the path.
 
@@ -405,6 +418,8 @@ def run(
         Suppress progress output.
     resume : bool
         Continue from the checkpoint beside the result file (``<stem>.ckpt.h5``).
+    progress_label : str, optional
+        Log progress lines with this prefix every `SWEEP_LOG_EVERY` s, even when `quiet`.
 
     Raises
     ------
@@ -413,4 +428,4 @@ def run(
     LiqsimError
         For bad input, an unstable run, or a checkpoint that does not fit the spec.
     """
-    return Simulation(spec, out_path, quiet, resume=resume).run()
+    return Simulation(spec, out_path, quiet, resume=resume, progress_label=progress_label).run()

@@ -107,7 +107,7 @@ def run_case(job: CaseJob) -> dict[str, Any]:
 
             path = run_front(spec, job.result)
         else:
-            path = _run_dem(spec, Path(job.result), job.resume)
+            path = _run_dem(spec, Path(job.result), job.resume, job.id)
     except LiqsimError as exc:
         out["error"] = str(exc)
     except KeyboardInterrupt:  # SIGINT/SIGTERM reached the worker: the run checkpointed
@@ -122,14 +122,14 @@ def run_case(job: CaseJob) -> dict[str, Any]:
     return out
 
 
-def _run_dem(spec: RunSpec, result: Path, resume: bool) -> Path:
-    """A DEM case; with `resume`, continue from a checkpoint of this spec if there is one."""
+def _run_dem(spec: RunSpec, result: Path, resume: bool, label: str | None = None) -> Path:
+    """A DEM case; with `resume`, continue from a checkpoint of this spec if there is one.
+    Progress lines, prefixed with `label`, go to the sweep's stderr every few minutes."""
     from liqsim import simulation
 
     finder = getattr(simulation, "resumable_checkpoint", None)
-    if resume and finder is not None and finder(spec, result) is not None:
-        return simulation.run(spec, result, quiet=True, resume=True)
-    return simulation.run(spec, result, quiet=True)
+    again = resume and finder is not None and finder(spec, result) is not None
+    return simulation.run(spec, result, quiet=True, resume=again, progress_label=label)
 
 
 def analyse_result(path: Path, write: bool) -> dict[str, Any]:
