@@ -23,7 +23,8 @@ test-slow: setup
 	$(BIN)/python -m pytest -m slow
 
 # Scene A reproduction (docs/reproduction/scene_a.md): the threshold, stiffness and front
-# sweeps with --resume (hours; rerun to continue), then the report. WORKERS=2 runs two cases
+# sweeps and the full-stiffness threshold study with --resume (~10 h in all; rerun to
+# continue), then the report. WORKERS=2 runs two cases
 # at once; ARGS=--report-only rebuilds the report from the results already in runs/.
 WORKERS ?= 1
 reproduce-scene-a: setup

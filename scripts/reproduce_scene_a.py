@@ -1,8 +1,9 @@
 """Reproduce scene A of Ben-Zeev et al. 2020 and write docs/reproduction/scene_a.md.
 
-By default runs the three scene A sweeps with `liqsim sweep FILE --resume --workers N`
-(configs/sweep_scene_a_threshold.yaml, _stiffness.yaml, _reserve.yaml; the packings are
-prepared and cached by the sweep), then builds the report from the result files:
+By default runs the four scene A sweeps with `liqsim sweep FILE --resume --workers N`
+(configs/sweep_scene_a_threshold.yaml, _stiffness.yaml, _reserve.yaml and the ~8 h
+_threshold_kn1.yaml at the papers' stiffness; the packings are prepared and cached by the
+sweep), then builds the report from the result files:
 
     python scripts/reproduce_scene_a.py [--workers N]      (or: make reproduce-scene-a)
     python scripts/reproduce_scene_a.py --report-only [--runs-dir DIR]
@@ -40,10 +41,11 @@ from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
 
 REPO = report_tools.REPO
-SWEEPS = {
+SWEEPS = {  # in the order the full command runs them: the ~8 h full-stiffness study last
     "threshold": "configs/sweep_scene_a_threshold.yaml",
     "stiffness": "configs/sweep_scene_a_stiffness.yaml",
     "reserve": "configs/sweep_scene_a_reserve.yaml",
+    "threshold_kn1": "configs/sweep_scene_a_threshold_kn1.yaml",
 }
 GAMMAS = (0.06, 0.08, 0.10, 0.125, 0.15, 0.20, 0.25)
 MODES = ("hpp", "dpp")
@@ -324,6 +326,26 @@ def threshold_section(cases: list[CaseResult]) -> list[str]:
     header = ["Γ", "hpp Δ⟨φ⟩/φ0 (%)", "hpp transmission", "hpp verdict"]
     header += ["dpp Δ⟨φ⟩/φ0 (%)", "dpp transmission", "dpp verdict", "paper"]
     return table(header, rows)
+
+
+def stiff_threshold_lines(kn1: list[CaseResult]) -> list[str]:
+    """The threshold table at the papers' stiffness, or how far its sweep has got."""
+    done = sum(c.ok for c in kn1)
+    sweep = SWEEPS["threshold_kn1"]
+    if not done:
+        return [
+            f"**At the papers' stiffness** (`{sweep}`, the same {len(kn1)} cases with "
+            "`contact.softening: 1.0`, ~9–10 min a case on 2 threads): not run yet. The "
+            "softening check below accepts no softer setting for these two numbers, so the "
+            "table above rests on softened contacts until it has run.",
+        ]
+    return [
+        f"**At the papers' stiffness** (`{sweep}`, {done} of {len(kn1)} cases run; the "
+        "softening check below accepts no softer setting for these two numbers, so these "
+        "are the verdicts issue 11 asks for):",
+        "",
+        *threshold_section(kn1),
+    ]
 
 
 def agreement_lines(cases: list[CaseResult]) -> list[str]:
@@ -997,7 +1019,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     for name in FIGURES:  # figures of results that are gone must not linger
         (out_dir / name).unlink(missing_ok=True)
     groups, front_ds = collect(runs_dir)
-    thr, stiff = groups["threshold"], groups["stiffness"]
+    thr, stiff, kn1 = groups["threshold"], groups["stiffness"], groups["threshold_kn1"]
     has_thr = threshold_figure(thr, out_dir / FIGURES[0])
     has_comp = compaction_figure(thr, out_dir / FIGURES[1])
     has_rate = rate_figure(thr, out_dir / FIGURES[4])
@@ -1053,6 +1075,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         *agreement_lines([c for c in thr if c.ok]),
         *drained_bound_lines(thr),
+        "",
+        *stiff_threshold_lines(kn1),
         "",
     ]
     if has_thr:

@@ -205,7 +205,7 @@ def test_report_with_nothing_run_says_so(tmp_path):
     (front / "summary.csv").write_text("id,status,error\ndpp_g250_s1,failed,disk full\n")
     path = repro.build_report(tmp_path / "runs", tmp_path / "out", "test")
     text = path.read_text()
-    assert "Results present: 0 of 65 cases" in text
+    assert "Results present: 0 of 113 cases" in text
     assert "| 0.10 | not run | not run | not run |" in text
     assert "**failed (disk full)** (no maps)" in text
     assert "Verdict on softening 1e-2: incomplete" in text
@@ -238,7 +238,7 @@ def test_report_measures_the_file_it_names(tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| threshold | hpp_g100_s2 |"))
     assert f"| {metrics['transmission']:.3f} |" in row
     assert f"| {100 * metrics['relative']:.3g} |" in row
-    assert "Results present: 2 of 65 cases" in text
+    assert "Results present: 2 of 113 cases" in text
     rel, tr = 100 * metrics["relative"], metrics["transmission"]
     hpp = f"| 0.10 | {rel:.3g} (1 of 3) | {tr:.3f} (1 of 3) | rigid ✓ |"
     assert hpp in text
@@ -246,7 +246,7 @@ def test_report_measures_the_file_it_names(tmp_path):
     assert (tmp_path / "out" / "scene_a_threshold.png").is_file()
 
 
-def test_the_command_runs_the_three_sweeps_with_resume_then_reports(tmp_path, monkeypatch):
+def test_the_command_runs_the_four_sweeps_with_resume_then_reports(tmp_path, monkeypatch):
     calls, built = [], []
 
     class Done:
@@ -269,7 +269,7 @@ def test_the_command_runs_the_three_sweeps_with_resume_then_reports(tmp_path, mo
             "--workers",
             "2",
         ]
-        for name in ("threshold", "stiffness", "reserve")
+        for name in ("threshold", "stiffness", "reserve", "threshold_kn1")
     ]
     assert built and built[0][2] == "python scripts/reproduce_scene_a.py --workers 2"
     calls.clear()
