@@ -16,6 +16,10 @@
 # column compact when nothing holds the grains back, against u_szC (docs/packing.md)?
 # f01_small_sd1mm: grain diameters with a standard deviation of 1 mm instead of the papers'
 # 1 cm (the same truncation to 0.8-1.2 cm): is the size distribution's width the cause?
+# shake_*_hpp: densified by shaking instead: sedimented at the run's friction 0.5, then shaken
+# dry at Gamma 0.042 (the papers' 0.53 s), 0.10-0.20 (2 s), 0.20 (8 s), 0.30 (5 s), 0.50 (3 s)
+# with the preparation softened too (1e-2, to keep it cheap), then shaken in hpp: does a
+# packing brought towards phi0 0.434 by shaking stay more compactable than a sedimented one?
 # Cost: ~1 min a case here at softening 1e-2, ~8 min at full stiffness, ~1-4 min a packing.
 base: scene_a_ladder.yaml
 out_dir: ../runs/scene_a_packing_check
@@ -44,3 +48,10 @@ cases:
   f01_small_h056_hpp: {layer.width: 0.2, layer.height: 0.56, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp}
   f01_small_h084_hpp: {layer.width: 0.2, layer.height: 0.84, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp}
   f01_small_sd1mm: {layer.width: 0.2, layer.preparation.deposition_friction: 0.1, shaking.0.duration: 4.0, contact.softening: 1.0e-2, grains.diameter.std: 0.001}
+  shake_g0042_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.042, layer.preparation.shake_time: 0.53}
+  shake_g010_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.10, layer.preparation.shake_time: 2.0}
+  shake_g015_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.15, layer.preparation.shake_time: 2.0}
+  shake_g020_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.20, layer.preparation.shake_time: 2.0}
+  shake_g020_t8_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.20, layer.preparation.shake_time: 8.0}
+  shake_g030_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.30, layer.preparation.shake_time: 5.0}
+  shake_g050_hpp: {layer.width: 0.2, layer.preparation.deposition_friction: 0.5, layer.preparation.softening: 1.0e-2, shaking.0.duration: 4.0, contact.softening: 1.0e-2, fluid.mode: hpp, layer.preparation.gamma: 0.50, layer.preparation.shake_time: 3.0}

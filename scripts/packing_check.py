@@ -44,11 +44,11 @@ def table(out_dir: Path) -> list[str]:
     """Markdown rows for every case of the sweep (missing results say so)."""
     rows = {r["id"]: r for r in csv.DictReader((out_dir / "summary.csv").open())}
     lines = [
-        "| case | mode | H (m) | σ(d) (mm) | deposition μ | row pitch | softening | γ (1/s) "
-        "| γ_t/γ | k_t/k_n | A (mm) "
+        "| case | mode | H (m) | σ(d) (mm) | deposition μ | row pitch | prep. shaking Γ, s "
+        "| prep. softening | softening | γ (1/s) | γ_t/γ | k_t/k_n | A (mm) "
         "| interior φ0 | ⟨φ⟩ start → end | settlement (mm) | column rate / u_szC | max P'/σ0 "
         "| classification | front velocity (m/s) | Δφ | wall (s) |",
-        "|" + " --- |" * 20,
+        "|" + " --- |" * 22,
     ]
     for case in load_sweep(SWEEP).cases:
         spec, row = case.spec, rows.get(case.id, {})
@@ -56,7 +56,7 @@ def table(out_dir: Path) -> list[str]:
         head = (
             f"| {case.id} | {spec.fluid.mode} | {spec.layer.height:g} | "
             f"{1e3 * spec.grains.diameter.std:g} | {prep.deposition_friction:g} | "
-            f"{prep.row_pitch:g} | "
+            f"{prep.row_pitch:g} | {prep.gamma:g}, {prep.shake_time:g} | {prep.softening:g} | "
             f"{spec.contact.softening:g} | {spec.contact.damping:.3g} | "
             f"{spec.contact.tangential_damping_ratio:g} | "
             f"{spec.contact.kt / spec.contact.kn:.3g} | "
