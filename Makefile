@@ -23,7 +23,7 @@ test-slow: setup
 	$(BIN)/python -m pytest -m slow
 
 # Scene A reproduction (docs/reproduction/scene_a.md): the threshold, stiffness and front
-# sweeps and the full-stiffness threshold study with --resume (~10 h in all; rerun to
+# sweeps and the full-stiffness threshold study with --resume (~13 h in all; rerun to
 # continue), then the report. WORKERS=2 runs two cases
 # at once; ARGS=--report-only rebuilds the report from the results already in runs/.
 WORKERS ?= 1

@@ -88,7 +88,7 @@ class Simulation(CheckpointMixin):
     out_path : path, optional
         Result file; default ``spec.output.path``. Its checkpoint is ``<stem>.ckpt.h5``.
     quiet : bool
-        No progress display and no log lines.
+        No progress display and no log lines (except a `progress_label`'s progress lines).
     resume : bool
         Continue from the checkpoint beside the result file instead of starting over.
     progress_label : str, optional
@@ -270,12 +270,14 @@ class Simulation(CheckpointMixin):
             _event_steps(ev, model.dt, rec) for ev, rec in zip(spec.shaking, records, strict=True)
         ]
         self._event_attrs(records)
-        if self.progress_label is None:
-            self.progress = Progress(sum(plan), model.dt, quiet=self.quiet)
-        else:
-            self.progress = Progress(
-                sum(plan), model.dt, label=self.progress_label, log_every=SWEEP_LOG_EVERY
-            )
+        labelled = self.progress_label is not None
+        self.progress = Progress(
+            sum(plan),
+            model.dt,
+            quiet=self.quiet and not labelled,
+            label=self.progress_label,
+            log_every=SWEEP_LOG_EVERY if labelled else None,
+        )
         self._wall_start = wallclock.perf_counter()
         self._wall_before = 0.0
         if ckpt is not None:
@@ -415,7 +417,7 @@ def run(
     out_path : path, optional
         Result file (default ``spec.output.path``).
     quiet : bool
-        Suppress progress output.
+        Suppress progress output (a `progress_label` keeps its progress lines).
     resume : bool
         Continue from the checkpoint beside the result file (``<stem>.ckpt.h5``).
     progress_label : str, optional

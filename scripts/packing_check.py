@@ -1,17 +1,19 @@
 """What sets scene A's compaction reserve: preparation route or density? (docs/packing.md)
 
 Runs `configs/sweep_scene_a_packing_check.yaml` with --resume (a 0.2 m wide scene A layer
-prepared five ways, each shaken in dpp at Γ = 0.25 for 4 s at both amplitudes), then
-prints one markdown table row per case: the packing's interior φ0 (the `liqsim prepare`
-statistic), the layer-mean porosity at the start and over the last 0.25 s, the settlement,
-the largest P'/σ0, the classification, the front velocity and the analysis' Δφ where a
-front was found, the column's compaction rate against u_szC, and the wall time.
+prepared in twenty ways, by sedimentation at several frictions and row pitches, with
+variants of the contact law, size distribution and height, or densified by dry shaking;
+shaken in dpp or hpp at Γ = 0.25 for 4 s, the first twelve dpp cases at both amplitudes),
+then prints one markdown table row per case: the packing's interior φ0 (the `liqsim
+prepare` statistic), the layer-mean porosity at the start and over the last 0.25 s, the
+settlement, the column rate, the largest P'/σ0, the classification, the front velocity
+and the analysis' Δφ where a front was found, and the wall time.
+
+    python scripts/packing_check.py [--report-only] [--runs-dir runs]
 
 The column rate is the mean settlement rate from 0.1 s to 3 s into the shaking over the
 layer's u_szC (`liqsim.analysis.study.column_rate_ratio`, the scene A report's measure;
 docs/packing.md says what it shows).
-
-    python scripts/packing_check.py [--report-only] [--runs-dir runs]
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import xarray as xr
 
 from liqsim.analysis import study
 from liqsim.output.packing_io import read_packing
-from liqsim.preparation import cached_packing_path, packing_key
+from liqsim.preparation import cached_packing_path, packing_key, preparation_spec
 from liqsim.sweep import load_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -56,7 +58,8 @@ def table(out_dir: Path) -> list[str]:
         head = (
             f"| {case.id} | {spec.fluid.mode} | {spec.layer.height:g} | "
             f"{1e3 * spec.grains.diameter.std:g} | {prep.deposition_friction:g} | "
-            f"{prep.row_pitch:g} | {prep.gamma:g}, {prep.shake_time:g} | {prep.softening:g} | "
+            f"{prep.row_pitch:g} | {prep.gamma:g}, {prep.shake_time:g} | "
+            f"{preparation_spec(spec).contact.softening:g} | "
             f"{spec.contact.softening:g} | {spec.contact.damping:.3g} | "
             f"{spec.contact.tangential_damping_ratio:g} | "
             f"{spec.contact.kt / spec.contact.kn:.3g} | "
@@ -74,7 +77,7 @@ def table(out_dir: Path) -> list[str]:
             late = t >= t[-1] - 0.25
             start, end = float(mean[0]), float(np.mean(mean[late]))
             t0 = float(ds.attrs.get("event_start", t[0]))
-            t1 = min(float(ds.attrs.get("event_end", t[-1])), t0 + study.COLUMN_SPAN)
+            t1 = float(ds.attrs.get("event_end", t[-1]))
             u_c = float(ds.attrs.get("u_terminal", math.nan))
             ratio = study.column_rate_ratio(t, ds.settlement.values, t0, t1, u_c)
         lines.append(

@@ -147,9 +147,7 @@ def measure(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
         "t_from": rate.t_from,
         "u_terminal": rec.u_terminal,
         "rate_ratio": None if rate.rate is None else rate.rate / rec.u_terminal,
-        "column_ratio": study.column_rate_ratio(
-            rec.time, rec.settlement, t0, min(t1, t0 + study.COLUMN_SPAN), rec.u_terminal
-        ),
+        "column_ratio": study.column_rate_ratio(rec.time, rec.settlement, t0, t1, rec.u_terminal),
         "p_mid": study.midlayer_pressure_ratio(rec, t0, t1),
         "wall_seconds": float(ds.attrs.get("wall_seconds", math.nan)),
         "threads": float(ds.attrs.get("threads", math.nan)),
@@ -183,7 +181,7 @@ def failed_cases(summary: Path) -> dict[str, str]:
 
 
 def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
-    """Every case of the three sweeps, measured where its result file is complete.
+    """Every case of the four sweeps (`SWEEPS`), measured where its result file is complete.
 
     Returns the cases per sweep and the front run's dataset (the reserve sweep's
     `FRONT_CASE`; None when it is not there).
@@ -339,10 +337,15 @@ def stiff_threshold_lines(kn1: list[CaseResult]) -> list[str]:
             "softening check below accepts no softer setting for these two numbers, so the "
             "table above rests on softened contacts until it has run.",
         ]
+    status = (
+        "all run: the softening check below accepts no softer setting for these two "
+        "numbers, so these are the verdicts issue 11 asks for"
+        if done == len(kn1)
+        else "the study is incomplete; the softening check below accepts no softer setting "
+        "for these two numbers, so these verdicts replace those above once all have run"
+    )
     return [
-        f"**At the papers' stiffness** (`{sweep}`, {done} of {len(kn1)} cases run; the "
-        "softening check below accepts no softer setting for these two numbers, so these "
-        "are the verdicts issue 11 asks for):",
+        f"**At the papers' stiffness** (`{sweep}`, {done} of {len(kn1)} cases run; {status}):",
         "",
         *threshold_section(kn1),
     ]
@@ -598,10 +601,17 @@ def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> li
         "pore pressure": "the pore pressure speeds the compaction beyond the packing's own",
     }
     if dense is not None:
+        seeds = dense_h[1] is not None and dense_d[1] is not None
+        rule = "2 × the combined seed spread" if seeds else f"{SINGLE_RUN_MARGIN:.0%}"
+        same = "yes" if dense == "packing" else "no"
+        carry = (
+            f" The dpp layers carry P'/σ0 {dense_p[0]:.2f} at mid-depth."
+            if dense_p[0] is not None
+            else ""
+        )
         lines.append(
             f"- Γ = 0.25, φ0 = 0.434: dpp {dense_d[0]:.2f}, hpp {dense_h[0]:.2f} u_szC "
-            f"(within 2 × the combined seed spread: {'yes' if dense == 'packing' else 'no'}): "
-            f"{says[dense]}. The dpp layers carry P'/σ0 {dense_p[0]:.2f} at mid-depth."
+            f"(the same within {rule}: {same}): {says[dense]}.{carry}"
         )
     for g in (0.10, 0.25):
         hpp, dpp = select(small, mode="hpp", gamma=g), select(small, mode="dpp", gamma=g)
@@ -617,7 +627,7 @@ def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> li
             )
     lines.append(
         "- The papers find the dpp compaction above the threshold drainage-limited: its "
-        "rate set by κ0, not by A, f or Γ (docs/physics.md §5; the rate table above)."
+        "rate set by κ0, not by A, f or Γ (docs/physics.md §5)."
     )
     bound = drained_bound(threshold)
     have = stats(main, "hpp", "relative")[0]
@@ -1155,8 +1165,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
 def main(argv: list[str] | None = None) -> int:
     args = report_tools.arguments(
         __doc__.splitlines()[0],
-        "folder holding scene_a_threshold/, scene_a_stiffness/, scene_a_reserve/ "
-        "(default: <repo>/runs)",
+        "folder holding scene_a_threshold/, scene_a_stiffness/, scene_a_reserve/, "
+        "scene_a_threshold_kn1/ (default: <repo>/runs)",
         argv,
     )
     if args.workers < 1:

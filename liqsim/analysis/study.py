@@ -347,20 +347,24 @@ COLUMN_SPAN = 3.0
 
 def column_rate_ratio(
     time: np.ndarray, settlement: np.ndarray, t_start: float, t_end: float, u_terminal: float,
-    skip: float = 0.1,
+    skip: float = 0.1, span: float | None = COLUMN_SPAN,
 ) -> float | None:  # fmt: skip
-    """A column's mean settlement rate over [t_start + skip, t_end], in units of u_szC.
+    """A column's mean settlement rate over [t_start + skip, t_b], in units of u_szC.
 
-    The settlement gained over the span (interpolated at its ends, as `settlement_budget`
-    reads it) over the span's length, divided by u_terminal = u_szC; the first `skip`
+    t_b is the shaking's end `t_end` or, when `span` is given, t_start + span if that is
+    earlier (by default the first 3 s, so that shakings of different lengths compare). The
+    settlement gained over the window (interpolated at its ends, as `settlement_budget`
+    reads it) over the window's length, divided by u_terminal = u_szC; the first `skip`
     seconds hold the start-up transient. What the ratio says in dpp and in hpp:
     docs/packing.md ("What a liquefying layer needs"). None when the samples do not cover
-    the span, with fewer than two finite samples, or without a finite u_terminal > 0.
+    the window, with fewer than two finite samples, or without a finite u_terminal > 0.
     """
     t = np.asarray(time, dtype=float)
     s = np.asarray(settlement, dtype=float)
     ok = np.isfinite(t) & np.isfinite(s)
     t_a = t_start + skip
+    if span is not None:
+        t_end = min(t_end, t_start + span)
     if ok.sum() < 2 or not t_a < t_end or not (math.isfinite(u_terminal) and u_terminal > 0.0):
         return None
     if t[ok].min() > t_a or t[ok].max() < t_end:  # no extrapolation

@@ -20,20 +20,27 @@ def test_table_measures_the_column_rate_of_the_file_it_names(tmp_path):
     # mean rate is (3.0 - 0.5)/2.9 u_terminal
     sc = Scenario(noise=0.0, t_i=0.5)
     make_dataset(sc).to_netcdf(out / "f01_small.nc")
+    # the same with the shaking said to start at 0.5 s: the window is [0.6, 3.5] s
+    late = make_dataset(sc)
+    late.attrs.update(event_start=0.5, event_end=10.0)
+    late.to_netcdf(out / "f02_small.nc")
     with (out / "summary.csv").open("w", newline="") as fh:
         w = csv.DictWriter(fh, ["id", "status", "settlement", "max_pressure_ratio",
                                 "classification", "front_velocity", "delta_phi",
                                 "wall_seconds"])  # fmt: skip
         w.writeheader()
-        w.writerow({"id": "f01_small", "status": "ok", "settlement": "0.001",
-                    "max_pressure_ratio": "0.8", "classification": "not", "front_velocity": "",
-                    "delta_phi": "", "wall_seconds": "58"})  # fmt: skip
+        for case in ("f01_small", "f02_small"):
+            w.writerow({"id": case, "status": "ok", "settlement": "0.001",
+                        "max_pressure_ratio": "0.8", "classification": "not",
+                        "front_velocity": "", "delta_phi": "", "wall_seconds": "58"})  # fmt: skip
     lines = packing_check.table(out)
     header = lines[0].split("|")
     rows = {line.split("|")[1].strip(): line.split("|") for line in lines[2:]}
     assert len(rows) == len(packing_check.load_sweep(packing_check.SWEEP).cases)
     row = rows["f01_small"]
     assert len(row) == len(header)
+    assert len(lines[1].split("|")) == len(header)  # the separator row too
     col = [h.strip() for h in header].index("column rate / u_szC")
     assert float(row[col]) == round(2.5 / 2.9, 2)
+    assert float(rows["f02_small"][col]) == 1.0  # settling at u_terminal all through
     assert "not run" in "|".join(rows["f01_large"]) and len(rows["f01_large"]) == len(header)

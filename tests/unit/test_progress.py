@@ -35,6 +35,13 @@ def test_a_labelled_progress_logs_prefixed_lines_even_on_a_terminal(monkeypatch)
     quiet = Progress(1000, 1e-5, quiet=True, log_every=0.0)
     quiet.update(500, 0.005)
     assert len(lines) == 2  # quiet and unlabelled: nothing
+    rare = Progress(1000, 1e-5, label="s7", log_every=3600.0)
+    rare.update(500, 0.005)
+    assert len(lines) == 2  # not yet an hour since the start: no line
+    resumed = Progress(1000, 1e-5, label="s8", log_every=0.0)
+    resumed.resume_from(600)  # a resumed case: 600 steps were done in an earlier sitting
+    resumed.update(100, 0.007)
+    assert lines[-1].startswith("s8: t = 0.007 s") and " 70.0%" in lines[-1]
 
 
 def test_a_sweep_case_reports_its_progress_under_its_id(tmp_path, monkeypatch, capsys):
@@ -45,3 +52,6 @@ def test_a_sweep_case_reports_its_progress_under_its_id(tmp_path, monkeypatch, c
     assert path.is_file()
     err = capsys.readouterr().err
     assert "c1: t = " in err and "%" in err
+    # the case stays quiet otherwise: no "wrote ..." line, only the labelled progress lines
+    assert "wrote" not in err
+    assert all(line.startswith("c1: ") for line in err.splitlines() if line.strip())

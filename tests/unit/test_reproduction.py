@@ -137,7 +137,11 @@ def test_column_rate_ratio_is_the_mean_settlement_rate_over_u_terminal():
     # the window is the shaking's: what happens after t_end does not count
     late = np.where(t > 3.0, s[300] + 5 * u_c * (t - 3.0), s)
     assert study.column_rate_ratio(t, late, 0.0, 3.0, u_c) == pytest.approx(0.8, rel=1e-9)
-    assert study.column_rate_ratio(t, late, 0.0, 4.0, u_c) > 1.0
+    assert study.column_rate_ratio(t, late, 0.0, 4.0, u_c, span=None) > 1.0
+    # by default the window stops 3 s into the shaking whatever its length
+    assert study.column_rate_ratio(t, late, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-9)
+    late_start = np.where(t > 3.5, s[350] + 5 * u_c * (t - 3.5), s)
+    assert study.column_rate_ratio(t, late_start, 0.5, 4.0, u_c) == pytest.approx(0.8, rel=1e-9)
     # an S-shaped settlement: slow, fast, slow. The mean rate is the settlement over the
     # span's length (a least-squares slope would weigh the fast middle more)
     sig = 1e-3 / (1.0 + np.exp(-(t - 2.0) / 0.2))
@@ -147,7 +151,8 @@ def test_column_rate_ratio_is_the_mean_settlement_rate_over_u_terminal():
     assert got == pytest.approx(mean, rel=1e-9) and abs(got - slope) > 0.05 * slope
     gaps = s.copy()
     gaps[::3] = np.nan
-    assert study.column_rate_ratio(t, gaps, 0.0, 4.0, u_c) == pytest.approx(0.8, rel=1e-9)
+    with_gaps = study.column_rate_ratio(t, gaps, 0.0, 4.0, u_c, span=None)
+    assert with_gaps == pytest.approx(0.8, rel=1e-9)
     assert study.column_rate_ratio(t, s, 0.0, 4.0, 0.0) is None
     assert study.column_rate_ratio(t, s, 0.0, 4.0, math.inf) is None
     assert study.column_rate_ratio(t, s, 5.0, 6.0, u_c) is None  # beyond the samples
@@ -320,3 +325,38 @@ def test_what_limits_the_compaction_follows_the_numbers():
     assert "dpp 0.52, hpp 0.60 u_szC" in text and "limited by the packing" in text
     assert "hpp 1.64, dpp 0.94" in text and "limited by the drainage" in text
     assert "P'/σ0 reaches 0.98" in text
+
+
+def test_the_looser_packings_gamma_010_line_names_the_pore_pressure():
+    loose = [_case("hpp", 0.10, 0.35), _case("dpp", 0.10, 0.76, p_mid=0.89)]
+    text = "\n".join(repro.column_section([], loose))
+    assert "Γ = 0.10, the looser packing: hpp 0.35, dpp 0.76" in text
+    assert "the pore pressure speeds the compaction" in text and "reaches 0.89" in text
+
+
+def test_the_full_stiffness_table_says_how_far_its_sweep_has_got():
+    def kn1(n_done, total=4):
+        cases = []
+        for k in range(total):
+            c = _case("hpp", 0.25, 0.5, relative=0.004, seed=k)
+            c.status = "ok" if k < n_done else "not run"
+            cases.append(c)
+        return cases
+
+    assert "not run yet" in repro.stiff_threshold_lines(kn1(0))[0]
+    part = "\n".join(repro.stiff_threshold_lines(kn1(1)))
+    assert "1 of 4 cases run" in part and "incomplete" in part and "| 0.25 |" in part
+    full = repro.stiff_threshold_lines(kn1(4))[0]
+    assert "4 of 4 cases run" in full and "these are the verdicts issue 11 asks for" in full
+
+
+def test_the_full_stiffness_sweep_is_the_softened_one_at_softening_1():
+    from liqsim.sweep import load_sweep
+
+    root = Path(__file__).resolve().parents[2]
+    soft = load_sweep(root / repro.SWEEPS["threshold"])
+    stiff = load_sweep(root / repro.SWEEPS["threshold_kn1"])
+    assert [c.id for c in stiff.cases] == [c.id for c in soft.cases]
+    for a, b in zip(soft.cases, stiff.cases, strict=True):
+        assert b.overrides == {**a.overrides, "contact.softening": 1.0}
+    assert stiff.out_dir.name == "scene_a_threshold_kn1"
