@@ -6,6 +6,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from liqsim.progress import duration_text
 from liqsim.sweep.backend import Backend
 from liqsim.sweep.case import CaseJob, analyse_result, available_cores
 from liqsim.sweep.dask_backend import DaskBackend
@@ -126,6 +127,7 @@ def _dispatch(
     preparing: set[str] = set()
     running: dict[Any, Case] = {}
     total, finished = len(todo), 0
+    ok_seconds: list[float] = []
     try:
         while pending or running:
             for case in list(pending):
@@ -161,13 +163,30 @@ def _dispatch(
                 finished += 1
                 msg = outcome.get("error") or ""
                 wall = outcome.get("case_seconds")
-                took = f" in {wall:.1f} s" if isinstance(wall, float) else ""
+                took = f" in {duration_text(wall)}" if isinstance(wall, float) else ""
+                if isinstance(wall, float) and outcome.get("status") == "ok":
+                    ok_seconds.append(wall)
                 say(
                     f"[{finished}/{total}] {case.id}: {outcome.get('status')}{took}"
                     + (f": {msg}" if msg else "")
+                    + eta_text(ok_seconds, total - finished, backend.capacity)
                 )
     finally:
         backend.close(list(running))
+
+
+def eta_text(ok_seconds: list[float], remaining: int, capacity: int) -> str:
+    """'; N left, ~T at this sitting's mean' for a progress line ('' when nothing is left or
+    no case has finished ok yet): the mean wall time of this sitting's finished cases times
+    the rounds of `capacity` cases that the remaining ones need."""
+    if remaining <= 0 or not ok_seconds:
+        return ""
+    mean = sum(ok_seconds) / len(ok_seconds)
+    rounds = -(-remaining // max(1, capacity))
+    return (
+        f"; {remaining} left, ~{duration_text(mean * rounds)} at this sitting's "
+        f"{duration_text(mean)} a case"
+    )
 
 
 def make_backend(

@@ -244,3 +244,15 @@ def test_summary_rows_and_writer(tmp_path):
     assert [r["id"] for r in csv.DictReader(out.open())] == ["a", "b"]
     with out.open() as fh:
         assert next(csv.reader(fh)) == sweep.columns
+
+
+def test_eta_text_scales_this_sittings_mean_by_the_rounds_left():
+    from liqsim.sweep.run import eta_text
+
+    assert eta_text([], 5, 1) == ""  # nothing finished ok yet: no estimate
+    assert eta_text([1800.0], 0, 1) == ""  # nothing left
+    # two cases of 30 and 40 min: 35 min a case; 13 left, one at a time
+    text = eta_text([1800.0, 2400.0], 13, 1)
+    assert text == "; 13 left, ~7.58 h at this sitting's 35.0 min a case"
+    # two at a time: 7 rounds
+    assert "~4.08 h" in eta_text([1800.0, 2400.0], 13, 2)
