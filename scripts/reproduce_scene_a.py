@@ -167,7 +167,12 @@ def measure(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
         np.nanmax(np.abs(balance - (rec.mean_porosity[0] - rec.mean_porosity)))
     )
     phi0 = comp.phi0 or math.nan
-    series = {"time": rec.time - t0, "relative": balance / phi0}
+    series = {
+        "time": rec.time - t0,
+        "relative": balance / phi0,
+        "z": rec.z,
+        "transmission_profile": study.transmission_profile(rec, t1, TRANSMISSION_WINDOW),
+    }
     return metrics, series, ds
 
 
@@ -639,6 +644,47 @@ def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> li
             'below the papers\' 1% line for "compacts"; here, at Γ = 0.25, hpp compacts by '
             f"{100 * have:.2f}% ({have / min(bound):.2f} of the bound) and dpp by "
             f"{100 * dpp_rel:.2f}% ({dpp_rel / min(bound):.2f})."
+        )
+    return lines
+
+
+PROFILE_HEIGHTS = (0.01, 0.05, 0.09, 0.13, 0.17, 0.21, 0.25)  # sub-layer centres (m)
+SLIP_TRANSMISSION = 0.9  # the lowest sub-layer at least this: the layer does not slip
+
+
+def profile_section(stiffness: list[CaseResult]) -> list[str]:
+    """Transmission sub-layer by sub-layer in the full-stiffness seed-1 runs: slip on the
+    wall or yielding inside the layer?"""
+    runs = [c for c in select(stiffness, softening=1.0) if c.ok]
+    if not runs:
+        return [f"The full-stiffness runs of `{SWEEPS['stiffness']}`: {NOT_RUN}."]
+    rows, lowest = [], {}
+    for c in sorted(runs, key=lambda c: (c.settings.get("mode"), c.settings.get("gamma"))):
+        z, prof = c.series["z"], c.series["transmission_profile"]
+        cells = []
+        for h in PROFILE_HEIGHTS:
+            k = int(np.argmin(np.abs(z - h)))
+            ok = abs(z[k] - h) < 1e-6 and np.isfinite(prof[k])
+            cells.append(f"{prof[k]:.3f}" if ok else NOT_APPLICABLE)
+        first = prof[np.isfinite(prof)]
+        lowest[c.id] = float(first[0]) if first.size else None
+        rows.append([c.id, str(c.settings.get("mode")), gamma_label(c.settings["gamma"]), *cells])
+    header = ["case", "mode", "Γ", *(f"z = {h:g} m" for h in PROFILE_HEIGHTS)]
+    lines = [*table(header, rows), ""]
+    strong = [c for c in runs if (c.settings.get("gamma") or 0) >= 0.2]
+    if strong and all(lowest.get(c.id) is not None for c in strong):
+        low = [lowest[c.id] for c in strong]
+        no_slip = all(v >= SLIP_TRANSMISSION for v in low)
+        lines.append(
+            f"- At Γ = 0.25 the lowest sub-layer moves with the wall ({min(low):.2f}–"
+            f"{max(low):.2f} of its oscillation): "
+            + (
+                "the layer does not slip on the wall, and the shaking is lost inside the "
+                "layer, where it yields; a rougher wall could not pass more of it into the "
+                "layer."
+                if no_slip
+                else f"below {SLIP_TRANSMISSION} in some run: part of the loss is slip on the wall."
+            )
         )
     return lines
 
@@ -1124,6 +1170,14 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "layers.",
         "",
         *column_section(thr, groups["reserve"]),
+        "",
+        "### Where the shaking is lost",
+        "",
+        "Transmission (as defined above) sub-layer by sub-layer, over the last "
+        f"{TRANSMISSION_WINDOW:g} s, in the papers'-stiffness runs of the softening check "
+        "(seed 1; `liqsim.analysis.study.transmission_profile`):",
+        "",
+        *profile_section(stiff),
         "",
         "## From a packing that liquefies (φ0 ≈ 0.441)",
         "",

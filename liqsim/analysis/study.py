@@ -345,6 +345,32 @@ def transmission_ratio(
 COLUMN_SPAN = 3.0
 
 
+def transmission_profile(
+    record: Record, t_end: float, window: float = 1.0, options: AnalysisOptions | None = None
+) -> np.ndarray:
+    """`transmission_ratio` sub-layer by sub-layer: one value per sub-layer (NaN above the
+    surface or where undefined), over the last `window` seconds of shaking.
+
+    Where along the height the wall's horizontal oscillation is lost: ≈ 1 in the lowest
+    sub-layer means the layer does not slip on the wall, and a fall higher up locates the
+    yielding inside the layer.
+    """
+    options = options or AnalysisOptions()
+    rows = (record.time >= t_end - window) & (record.time <= t_end)
+    out = np.full(record.z.size, np.nan)
+    if not rows.any():
+        return out
+    top = np.nanmin(record.surface_height[rows])
+    for j in range(record.z.size):
+        if record.z[j] + 0.5 * record.dz > top:  # the sub-layer reaches above the surface
+            continue
+        region = np.zeros((record.time.size, record.z.size), dtype=bool)
+        region[rows, j] = True
+        value = shear_wave_ratio(record, region, options)
+        out[j] = np.nan if value is None else value
+    return out
+
+
 def column_rate_ratio(
     time: np.ndarray, settlement: np.ndarray, t_start: float, t_end: float, u_terminal: float,
     skip: float = 0.1, span: float | None = COLUMN_SPAN,

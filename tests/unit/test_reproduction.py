@@ -128,6 +128,20 @@ def test_initial_rate_from_the_onset_to_the_break_and_without_one():
     assert linear.rate == pytest.approx(r1, rel=1e-9)
 
 
+def test_transmission_profile_gives_each_sublayer_its_ratio():
+    amp = np.linspace(1.0, 0.4, NZ)  # the oscillation fades with height
+
+    def u_sx(time, z, wall):
+        return wall[:, None] * amp[None, :]
+
+    rec = record(lambda t: 0.0 * t, u_sx=u_sx)
+    prof = study.transmission_profile(rec, t_end=3.0)
+    below = (rec.z + 0.5 * DZ) <= H0  # sub-layers 0..12 lie below the surface (0.277 m)
+    assert np.allclose(prof[below], amp[below], rtol=1e-3)
+    assert np.isnan(prof[~below]).all()
+    assert np.isnan(study.transmission_profile(rec, t_end=10.0, window=1.0)).all()
+
+
 def test_column_rate_ratio_is_the_mean_settlement_rate_over_u_terminal():
     t = np.arange(401) * 0.01
     u_c = 5.5e-4
@@ -360,3 +374,22 @@ def test_the_full_stiffness_sweep_is_the_softened_one_at_softening_1():
     for a, b in zip(soft.cases, stiff.cases, strict=True):
         assert b.overrides == {**a.overrides, "contact.softening": 1.0}
     assert stiff.out_dir.name == "scene_a_threshold_kn1"
+
+
+def test_the_profile_section_tells_slip_from_yielding():
+    def run(mode, gamma, profile):
+        c = repro.CaseResult("stiffness", f"{mode}_{gamma}", Path("x.nc"),
+                             {"mode": mode, "gamma": gamma, "softening": 1.0})  # fmt: skip
+        c.status = "ok"
+        z = (np.arange(NZ) + 0.5) * DZ
+        c.series = {"z": z, "transmission_profile": np.asarray(profile, dtype=float)}
+        return c
+
+    yielding = np.r_[np.linspace(0.98, 0.7, 13), np.nan, np.nan]
+    text = "\n".join(repro.profile_section([run("hpp", 0.25, yielding)]))
+    assert "| hpp_0.25 | hpp | 0.25 | 0.980 |" in text
+    assert "does not slip on the wall" in text
+    slipping = np.r_[np.linspace(0.6, 0.5, 13), np.nan, np.nan]
+    text = "\n".join(repro.profile_section([run("hpp", 0.25, slipping)]))
+    assert "slip on the wall" in text and "does not slip" not in text
+    assert "not run" in repro.profile_section([])[0]
