@@ -396,6 +396,12 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"{', '.join(f'{x:g}' for x in softenings) or '–'} (its errors against the papers' "
         "stiffness on scene A are in docs/speed_accuracy.md).",
         "",
+        "**Known defect (docs/fidelity.md):** a softened run on the paper-stiffness packing "
+        "starts with an undrained elastic transient from the fluid fill: on this layer at "
+        "softening 1e-2 P'/σ0 ≈ 0.9–1.06 at t = 0, 0.3–0.7 after 0.5 s "
+        "(`scripts/fill_transient.py`). The cases below carry it in their first second; "
+        "they are to be rerun once the fill is fixed.",
+        "",
         "## Against the paper and the theory",
         "",
         *agreement(cases),
