@@ -26,6 +26,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import report_tools
 import xarray as xr
 
 from liqsim.analysis import study
@@ -76,8 +77,7 @@ def table(out_dir: Path) -> list[str]:
             mean = ds.mean_porosity.values
             late = t >= t[-1] - 0.25
             start, end = float(mean[0]), float(np.mean(mean[late]))
-            t0 = float(ds.attrs.get("event_start", t[0]))
-            t1 = float(ds.attrs.get("event_end", t[-1]))
+            t0, t1 = report_tools.shaking_span(ds)
             u_c = float(ds.attrs.get("u_terminal", math.nan))
             ratio = study.column_rate_ratio(t, ds.settlement.values, t0, t1, u_c)
         lines.append(

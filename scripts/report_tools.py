@@ -1,7 +1,8 @@
 """What the reproduction reports share: paths, Markdown tables, figures, the command line.
 
-Imported by scripts/reproduce_scene_a.py and scripts/reproduce_scene_b.py (run from the
-repository; they put this folder on sys.path as any script's folder is).
+Imported by scripts/reproduce_scene_a.py, scripts/reproduce_scene_b.py and
+scripts/packing_check.py (run from the repository; they put this folder on sys.path as any
+script's folder is).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -26,6 +28,14 @@ def rel(path: Path) -> str:
 def fmt(value: float | None, spec: str = ".3g", scale: float = 1.0, empty: str = "–") -> str:
     """A number for a table cell, `empty` for None."""
     return empty if value is None else format(value * scale, spec)
+
+
+def shaking_span(ds: Any) -> tuple[float, float]:
+    """Start and end of the shaking (s), from the file's event attributes or its time axis."""
+    time = ds["time"].values
+    start = float(ds.attrs.get("event_start", time[0]))
+    end = float(ds.attrs.get("event_end", time[-1]))
+    return start, min(end, float(time[-1]))
 
 
 def table(header: list[str], rows: list[list[str]]) -> list[str]:

@@ -115,19 +115,11 @@ def settings_of(spec: Any) -> dict[str, Any]:
     }
 
 
-def shaking_span(ds: Any) -> tuple[float, float]:
-    """Start and end of the shaking (s), from the file's event attributes or its time axis."""
-    time = ds["time"].values
-    start = float(ds.attrs.get("event_start", time[0]))
-    end = float(ds.attrs.get("event_end", time[-1]))
-    return start, min(end, float(time[-1]))
-
-
 def measure(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
     """The report's numbers of one complete result file (definitions in the report)."""
     ds = open_result(path)
     rec = record_from_dataset(ds)
-    t0, t1 = shaking_span(ds)
+    t0, t1 = report_tools.shaking_span(ds)
     layers = {"wall": WALL_SUBLAYERS, "top": SURFACE_SUBLAYERS}
     comp = study.relative_compaction(rec, t1, COMPACTION_WINDOW, **layers)
     rate = study.initial_rate(rec, t0, t1)
@@ -592,8 +584,8 @@ def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> li
               "dpp column rate / u_szC", "dpp max P'/σ0 mid"]  # fmt: skip
     lines = [*table(header, rows), ""]
 
-    def stats(cases: list, mode: str, key: str) -> tuple:
-        return seed_stats([c.get(key) for c in select(cases, mode=mode, gamma=0.25)])
+    def stats(cases: list, mode: str, key: str, gamma: float = 0.25) -> tuple:
+        return seed_stats([c.get(key) for c in select(cases, mode=mode, gamma=gamma)])
 
     dense_h, dense_d = stats(main, "hpp", "column_ratio"), stats(main, "dpp", "column_ratio")
     dense_p = stats(main, "dpp", "p_mid")
@@ -619,10 +611,9 @@ def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> li
             f"(the same within {rule}: {same}): {says[dense]}.{carry}"
         )
     for g in (0.10, 0.25):
-        hpp, dpp = select(small, mode="hpp", gamma=g), select(small, mode="dpp", gamma=g)
-        loose_h = seed_stats([c.get("column_ratio") for c in hpp])
-        loose_d = seed_stats([c.get("column_ratio") for c in dpp])
-        loose_p = seed_stats([c.get("p_mid") for c in dpp])[0]
+        loose_h = stats(small, "hpp", "column_ratio", g)
+        loose_d = stats(small, "dpp", "column_ratio", g)
+        loose_p = stats(small, "dpp", "p_mid", g)[0]
         loose = _limited_by(loose_h, loose_d)
         if loose is not None and loose_p is not None:
             lines.append(
@@ -757,7 +748,7 @@ def front_section(front: list[CaseResult], ds: Any, out_dir: Path) -> list[str]:
     analysis = case.analysis
     s = analysis.summary
     rec = analysis.record
-    t0, t1 = shaking_span(ds)
+    t0, t1 = report_tools.shaking_span(ds)
     viscosity = float(rec.config.get("fluid", {}).get("viscosity", 1e-3))
     kappa0 = float(ds.attrs["kappa0"])
     darcy = kappa0 / viscosity * ds["pressure_gradient"].transpose("time", "z").values
