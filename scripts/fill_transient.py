@@ -18,6 +18,7 @@ from liqsim.bench import prepared_state, scene_spec
 from liqsim.config.schema import RestEvent
 from liqsim.model import Model
 from liqsim.preparation import fill_fluid
+from liqsim.scales import GRAVITY
 
 
 def pressure_ratios(model: Model, phi0: float, rho_s: float, rho_f: float) -> np.ndarray:
@@ -26,7 +27,7 @@ def pressure_ratios(model: Model, phi0: float, rho_s: float, rho_f: float) -> np
     g = fl.grid
     p = fl.pressure.reshape(g.nz_nodes, g.nx).mean(axis=1)
     z = np.arange(p.size) * g.dz
-    sigma0 = (1 - phi0) * (rho_s - rho_f) * 9.81 * np.clip(model.water_level - z, 1e-9, None)
+    sigma0 = (1 - phi0) * (rho_s - rho_f) * GRAVITY * np.clip(model.water_level - z, 1e-9, None)
     r = p / sigma0
     return r[[2, p.size // 2, p.size - 4]]
 
