@@ -285,6 +285,36 @@ class Model:
                 self._update_fluid(self._since_update * self.dt)
                 self._since_update = 0
 
+    def advance_drained(self, n_steps: int) -> None:
+        """Advance `n_steps` with the pore pressure held at P' = 0 (buoyancy only).
+
+        No fluid update and no seepage force: the limit of an infinitely permeable layer.
+        Call `restart_fluid` before coupling again.
+        """
+        self._advance_grains(n_steps)
+
+    def damp_velocities(self, factor: float) -> None:
+        """Multiply every mobile grain's velocity and spin by `factor` (a quench step)."""
+        s = self.state
+        n = s.n_mobile
+        s.vx[:n] *= factor
+        s.vz[:n] *= factor
+        s.w[:n] *= factor
+
+    def restart_fluid(self) -> None:
+        """Set the pore fluid up afresh on the grains as they are: P' = 0, no seepage force.
+
+        φ0, κ0 and the grid's permeability are measured again on the current packing, the
+        compaction source counts displacements from now on, and the fluid's clock restarts.
+        """
+        if self.mode != "dpp":
+            return
+        self._setup_fluid()
+        self.ext_fx[:] = 0.0
+        self.ext_fz[:] = 0.0
+        self._since_update = 0
+        self.refresh_forces()
+
     def _advance_grains(self, n_steps: int) -> None:
         if n_steps <= 0:
             return

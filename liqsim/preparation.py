@@ -24,7 +24,9 @@ from liqsim.config.derived import (
     contact_stiffness,
     estimated_grains,
     grain_sizes,
+    kappa0_alpha,
     mean_grain_mass,
+    terminal_velocity,
 )
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import LiqsimError
@@ -53,8 +55,12 @@ KEY_ADDED_AT_DEFAULT = {
 }
 # simulated seconds between kinetic-energy checks while settling
 CHECK_INTERVAL = 0.01
-# minimum simulated time for the elastic unloading when fluid is filled in (s)
+# minimum simulated time for each stage of the relaxation when fluid is filled in (s)
 FILL_RELAX_TIME = 0.02
+# the drained fill's quench: velocities scaled by this every CHECK_INTERVAL ...
+QUENCH_FACTOR = 0.5
+# ... until the rms vertical speed is below this fraction of u_szC (bounds P'/σ0 at t = 0)
+CREEP_FRACTION = 1e-2
 
 
 def preparation_spec(spec: RunSpec) -> RunSpec:
@@ -123,6 +129,15 @@ def cached_packing_path(key: str) -> Path:
     return cache_dir() / f"packing-{key}.h5"
 
 
+def check_finite(model, stage: str) -> None:
+    """Raise a clear error if the grain state of `stage` has become non-finite."""
+    if not model.finite():
+        raise LiqsimError(
+            f"{stage} became unstable (non-finite grain state): reduce "
+            f"`time.dt_factor` or `time.dt` (dt = {model.dt:.3g} s)."
+        )
+
+
 def settle(model, tol: float, min_time: float, max_time: float) -> float:
     """Advance at rest until kinetic energy < tol (after min_time) or max_time; return time."""
     steps = max(1, int(round(CHECK_INTERVAL / model.dt)))
@@ -130,11 +145,7 @@ def settle(model, tol: float, min_time: float, max_time: float) -> float:
     while True:
         model.advance(steps)
         elapsed = model.t - t0
-        if not model.finite():
-            raise LiqsimError(
-                "Packing preparation became unstable (non-finite grain state): reduce "
-                f"`time.dt_factor` or `time.dt` (dt = {model.dt:.3g} s)."
-            )
+        check_finite(model, "Packing preparation")
         if elapsed >= min_time and model.kinetic_energy() < tol:
             return elapsed
         if elapsed >= max_time:
@@ -271,18 +282,70 @@ def kinetic_energy_tolerance(spec: RunSpec, n_grains: int) -> float:
 
 
 def fill_fluid(model, spec: RunSpec) -> float:
-    """Let a dry packing relax under buoyancy after the fluid is filled in (docs/physics.md §5 B).
+    """Bring a dry packing to rest in the fluid before the run starts (docs/fidelity.md).
 
-    The contacts of a dry packing carry the dry weight; with buoyancy they unload
-    elastically. Returns the simulated relaxation time (not part of the run's clock).
+    Filling the fluid in changes the load on the contacts: buoyancy unloads them, and a run
+    at softened contacts must compress them about 1/softening times more than the packing's
+    own (the papers') stiffness did. Done coupled, that compression is undrained and leaves
+    P'/σ0 near 1 before any shaking. So the layer first relaxes drained (P' = 0, buoyancy
+    only; `quench_drained`), the pore fluid is then set up on the relaxed packing, and the
+    coupled layer relaxes for at least `FILL_RELAX_TIME`. Returns the simulated relaxation
+    time (not part of the run's clock).
     """
-    tol = kinetic_energy_tolerance(spec, model.state.n_mobile)
     model.set_event(RestEvent(rest=1.0))
     t0 = model.t
-    elapsed = settle(model, tol, FILL_RELAX_TIME, spec.layer.preparation.max_settle_time)
+    max_time = spec.layer.preparation.max_settle_time
+    drained = quench_drained(model, spec, max_time)
+    model.restart_fluid()
+    tol = kinetic_energy_tolerance(spec, model.state.n_mobile)
+    coupled = settle(model, tol, FILL_RELAX_TIME, max_time)
     model.t = t0
     model.steps_done = 0
-    return elapsed
+    return drained + coupled
+
+
+def creep_limit(model, spec: RunSpec) -> float:
+    """The rms vertical grain speed (m/s) below which the drained fill counts as at rest.
+
+    A column that creeps at u when the fluid is coupled drives P'/σ0 ≈ u/u_szC (the drained
+    relation, docs/physics.md §4), so `CREEP_FRACTION` u_szC bounds the P'/σ0 left at t = 0.
+    """
+    kappa0 = getattr(model, "kappa0", None)
+    phi0 = getattr(model, "phi0_fluid", None)
+    if kappa0 is None or phi0 is None:  # hpp: the layer's κ0 as dpp would compute it
+        phi0 = float(model.sample(spec.output.bin_height * model.d_mean, 4)["mean_porosity"])
+        kappa0 = kappa0_alpha(spec, phi0)[0]
+    return CREEP_FRACTION * terminal_velocity(spec, kappa0, phi0)
+
+
+def quench_drained(model, spec: RunSpec, max_time: float) -> float:
+    """Relax the layer drained to rest, damping its elastic ringing; return the time taken.
+
+    Without damping, the column rings at its elastic period (about 0.7 s for scene B at
+    softening 1e-2) long after the contacts have taken up the load. Every `CHECK_INTERVAL`
+    the grains' velocities are multiplied by `QUENCH_FACTOR`, until, after at least
+    `FILL_RELAX_TIME`, the rms vertical speed measured before a quench is below
+    `creep_limit`, or `max_time` has passed.
+    """
+    steps = max(1, int(round(CHECK_INTERVAL / model.dt)))
+    limit = creep_limit(model, spec)
+    n = model.state.n_mobile
+    t0 = model.t
+    while True:
+        model.advance_drained(steps)
+        elapsed = model.t - t0
+        check_finite(model, "The fluid fill")
+        creep = float(np.sqrt(np.mean(model.state.vz[:n] ** 2)))
+        if elapsed >= FILL_RELAX_TIME and creep < limit:
+            log.info("drained fill at rest after %.3f s (rms vz %.3g m/s)", elapsed, creep)
+            return elapsed
+        if elapsed >= max_time:
+            log.warning(
+                "drained fill stopped after %.2f s with the grains still creeping at "
+                "%.3g m/s (limit %.3g m/s)", elapsed, creep, limit,
+            )  # fmt: skip
+            return elapsed
+        model.damp_velocities(QUENCH_FACTOR)
 
 
 def load_or_prepare(
