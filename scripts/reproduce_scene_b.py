@@ -30,6 +30,7 @@ import report_tools
 from liqsim import __version__
 from liqsim.analysis import analyze
 from liqsim.analysis.figures import settling_map
+from liqsim.analysis.interior import start_pressure_ratio
 from liqsim.analysis.record import open_result, parse_config
 from liqsim.analysis.study import SettlementBudget, settlement_budget
 from liqsim.errors import LiqsimError
@@ -47,6 +48,9 @@ FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory, as for scen
 # the analysis' ratios the report shows: front velocity / theory, Δφ / Δφ_balance (within
 # 25% is `delta_phi_consistent`), settling velocity / u_szC
 RATIO_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "settling_ratio")
+# the summary of the runs made with the fluid fill before its fix (2026-12-15), kept to
+# compare with: docs/fidelity.md
+BEFORE_FIX_CSV = "scene_b_summary_before_fill_fix.csv"
 FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
 # columns of docs/reproduction/scene_b_summary.csv: the sweep summary's analysis fields
 # less those that repeat the shaking (amplitude, frequency come from the sweep) or say
@@ -75,6 +79,7 @@ class Case:
     packing_phi0: float | None = None  # the packing's interior φ0 (`liqsim prepare`)
     analysis: Any = None
     budget: SettlementBudget | None = None  # settlement before / during / after the front
+    start_ratio: float | None = None  # largest interior P'/σ0 at t = 0 (the fluid fill)
 
     @property
     def ok(self) -> bool:
@@ -115,6 +120,7 @@ def collect(runs_dir: Path) -> list[Case]:
                 case.analysis = analyze(ds)
                 case.summary = dict(case.analysis.summary)
                 case.budget = budget_of(case.analysis)
+                case.start_ratio = start_pressure_ratio(case.analysis.record)
                 case.wall_seconds = float(ds.attrs.get("wall_seconds", math.nan))
                 case.threads = int(ds.attrs.get("threads", 0)) or None
                 steps = float(ds.attrs.get("steps", math.nan))
@@ -315,10 +321,77 @@ def case_rows(cases: list[Case]) -> list[list[str]]:
             fmt(c.get("front_velocity"), ".1f", 1e3), fmt(ratio, ".2f"),
             fmt(c.get("t_i"), ".2f"), fmt(c.get("z0"), ".2f"), fmt(c.get("t_e"), ".1f"),
             fmt(settle, ".2f"),
-            fmt(c.get("max_pressure_ratio"), ".2f"),
+            fmt(c.start_ratio, ".3f"), fmt(c.get("max_pressure_ratio"), ".2f"),
             fmt(c.wall_seconds, ".1f", 1 / 60), str(c.threads or "–"),
         ])  # fmt: skip
     return rows
+
+
+def fill_lines(cases: list[Case]) -> list[str]:
+    """How the runs started: the largest interior P'/σ0 at t = 0 over the cases present."""
+    starts = [c.start_ratio for c in cases if c.ok and c.start_ratio is not None]
+    text = (
+        "**The fluid fill.** Runs made before 2026-12-18 started with an undrained elastic "
+        "transient from the fluid fill (P'/σ0 ≈ 0.9–1.06 at t = 0 on this layer at "
+        "softening 1e-2); they were discarded and the sweep rerun with the fixed fill "
+        "(docs/fidelity.md), whose values before the fix are in "
+        f"`{BEFORE_FIX_CSV}` beside this file."
+    )
+    if starts:
+        text += (
+            f" In the files here the largest interior P'/σ0 at t = 0 is {max(starts):.3f} "
+            f"({len(starts)} case{'' if len(starts) == 1 else 's'}; the column "
+            '"P\'/σ0 at t = 0" below).'
+        )
+    return [text]
+
+
+def before_fix_rows(cases: list[Case], path: Path) -> list[list[str]]:
+    """Per case present both here and in the summary from before the fill fix: old, new."""
+    if not path.is_file():
+        return []
+    with path.open(newline="", encoding="utf-8") as f:
+        before = {row["id"]: row for row in csv.DictReader(f)}
+
+    def old(row: dict[str, str], key: str) -> float | None:
+        try:
+            v = float(row.get(key) or "nan")
+        except ValueError:
+            return None
+        return v if math.isfinite(v) else None
+
+    rows = []
+    for c in cases:
+        row = before.get(c.id)
+        if not c.ok or row is None or row.get("status") != "ok":
+            continue
+        pairs = [
+            (old(row, "delta_phi"), c.get("delta_phi"), ".4f", 1.0),
+            (old(row, "front_velocity"), c.get("front_velocity"), ".1f", 1e3),
+            (old(row, "settlement"), c.get("settlement"), ".2f", 1e3),
+            (old(row, "max_pressure_ratio"), c.get("max_pressure_ratio"), ".2f", 1.0),
+        ]
+        rows.append(
+            [c.id, f"{row.get('classification')} → {c.summary.get('classification')}"]
+            + [f"{fmt(a, spec, k)} → {fmt(b, spec, k)}" for a, b, spec, k in pairs]
+        )
+    return rows
+
+
+def before_fix_section(cases: list[Case], path: Path) -> list[str]:
+    rows = before_fix_rows(cases, path)
+    if not rows:
+        return []
+    return [
+        "## Before and after the fill fix",
+        "",
+        "The same case run with the fluid fill before its fix (left of each arrow, "
+        f"`{BEFORE_FIX_CSV}`) and after it (right). Δφ, front velocity (mm/s), settlement "
+        "(mm), max P'/σ0:",
+        "",
+        *table(["case", "class", "Δφ", "u_front", "settlement", "max P'/σ0"], rows),
+        "",
+    ]
 
 
 def agreement(cases: list[Case]) -> list[str]:
@@ -396,11 +469,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"{', '.join(f'{x:g}' for x in softenings) or '–'} (its errors against the papers' "
         "stiffness on scene A are in docs/speed_accuracy.md).",
         "",
-        "**Known defect (docs/fidelity.md):** a softened run on the paper-stiffness packing "
-        "starts with an undrained elastic transient from the fluid fill: on this layer at "
-        "softening 1e-2 P'/σ0 ≈ 0.9–1.06 at t = 0, 0.3–0.7 after 0.5 s "
-        "(`scripts/fill_transient.py`). The cases below carry it in their first second; "
-        "they are to be rerun once the fill is fixed.",
+        *fill_lines(cases),
         "",
         "## Against the paper and the theory",
         "",
@@ -457,6 +526,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         *off_band_lines(cases),
         "",
+        *before_fix_section(cases, out_dir / BEFORE_FIX_CSV),
         "## Per case",
         "",
         "A in cm, f in Hz, Sp in J m⁻³ s⁻¹, front velocity in mm/s, t_i and t_e in s, z0 (the "
@@ -480,6 +550,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
                 "z0",
                 "t_e",
                 "settle",
+                "P'/σ0 at t = 0",
                 "max P'/σ0",
                 "wall",
                 "threads",

@@ -17,14 +17,15 @@ import numpy as np
 
 from liqsim.analysis.compaction import settlement_break
 from liqsim.analysis.indicators import pressure_ratio, shear_wave_ratio
+from liqsim.analysis.interior import (
+    SURFACE_SUBLAYERS,
+    interior_mask,
+    interior_porosity,
+    surface_sublayer,
+)
 from liqsim.analysis.options import AnalysisOptions
 from liqsim.analysis.record import Record
 from liqsim.analysis.smoothing import time_mean
-
-# sub-layers left out of an interior mean: two at the wall, two at the surface (the packing
-# statistics' convention, liqsim/grains/deposition.py, which this layer may not import)
-WALL_SUBLAYERS = 2
-SURFACE_SUBLAYERS = 2
 
 
 def seed_stats(
@@ -129,50 +130,6 @@ def settlement_budget(
         return None
     before, during, after = (float(b - a) / total for a, b in zip(at[:-1], at[1:], strict=True))
     return SettlementBudget(before, during, after, float(at[2] - at[1]) / (t_f - t_i))
-
-
-def surface_sublayer(z: np.ndarray, surface: np.ndarray | float) -> np.ndarray:
-    """Index of the sub-layer that holds the surface (sub-layers of height dz from z[0] - dz/2)."""
-    dz = float(np.median(np.diff(z))) if z.size > 1 else 1.0
-    bottom = float(z[0]) - 0.5 * dz
-    return np.floor((np.asarray(surface, dtype=float) - bottom) / dz).astype(int)
-
-
-def interior_mask(
-    z: np.ndarray,
-    surface: float,
-    wall: int = WALL_SUBLAYERS,
-    top: int = SURFACE_SUBLAYERS,
-) -> np.ndarray:
-    """(nz,) mask of the interior sub-layers below a surface at height `surface`.
-
-    Leaves out `wall` sub-layers at the wall and `top` at the surface: the one holding
-    the surface and the ones below it, as the packing statistics do.
-
-    Parameters
-    ----------
-    z : ndarray, shape (nz,)
-        Sub-layer centres, evenly spaced from half a sub-layer above the wall.
-    surface : float
-        Surface height (m).
-    wall, top : int
-        Sub-layers left out at the wall and at the surface.
-
-    Returns
-    -------
-    ndarray of bool, shape (nz,)
-    """
-    k = np.arange(z.size)
-    last = int(surface_sublayer(z, surface)) - top
-    return (k >= wall) & (k <= last)
-
-
-def interior_porosity(record: Record, row: int = 0, **kw: int) -> float | None:
-    """Mean interior porosity of the sample `row` (φ0 at row 0); None without an interior."""
-    mask = interior_mask(record.z, float(record.surface_height[row]), **kw)
-    values = record.porosity[row][mask]
-    values = values[np.isfinite(values)]
-    return float(values.mean()) if values.size else None
 
 
 def compaction_series(record: Record) -> np.ndarray:

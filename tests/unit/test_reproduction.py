@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from synthetic import Scenario, make_dataset, sine_event
 
-from liqsim.analysis import analyze_dataset, study
+from liqsim.analysis import analyze_dataset, interior, study
 from liqsim.analysis.record import Record
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
@@ -66,10 +66,23 @@ def record(settlement, u_sx=None, pressure=None, sigma0=None, mode="hpp", dt=0.0
 
 def test_interior_leaves_out_two_sublayers_at_wall_and_surface():
     z = (np.arange(NZ) + 0.5) * DZ
-    mask = study.interior_mask(z, H0)  # surface in sub-layer 13: interior 2..11
+    mask = interior.interior_mask(z, H0)  # surface in sub-layer 13: interior 2..11
     assert np.flatnonzero(mask).tolist() == list(range(2, 12))
     rec = record(lambda t: 0.0 * t)
-    assert study.interior_porosity(rec) == pytest.approx(INTERIOR, abs=1e-12)
+    assert interior.interior_porosity(rec) == pytest.approx(INTERIOR, abs=1e-12)
+
+
+def test_start_pressure_ratio_is_the_interior_maximum_at_t0():
+    nt = record(lambda t: 0.0 * t).time.size
+    sigma0 = np.linspace(1000.0, 0.0, NZ)
+    pressure = np.zeros((nt, NZ))
+    pressure[0, 5] = 0.3 * sigma0[5]  # interior
+    pressure[0, 0] = 2.0 * sigma0[0]  # wall sub-layer: left out
+    pressure[0, 13] = 5.0  # surface sub-layer: left out
+    pressure[1:, 6] = sigma0[6]  # later samples: not t = 0
+    rec = record(lambda t: 0.0 * t, pressure=pressure, sigma0=sigma0)
+    assert interior.start_pressure_ratio(rec) == pytest.approx(0.3, rel=1e-12)
+    assert interior.start_pressure_ratio(record(lambda t: 0.0 * t)) == 0.0
 
 
 def test_relative_compaction_is_the_mass_balance_of_the_settlement():

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from synthetic import Scenario, make_dataset
 
-from liqsim.analysis import analyze_dataset
+from liqsim.analysis import analyze_dataset, interior
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 import reproduce_scene_b as repro  # noqa: E402
@@ -113,3 +113,34 @@ def test_off_band_lines_name_the_larger_factor_and_its_direction():
     assert "settled at 1.50 u_szC" in lines[2]
     f = repro.ratio_factors(fast)
     assert f[0] == pytest.approx(f[3], rel=1e-12) and f[1] == pytest.approx(0.004 / 0.0024)
+
+
+def test_report_compares_with_the_runs_from_before_the_fill_fix(tmp_path):
+    runs = tmp_path / "runs" / "scene_b"
+    runs.mkdir(parents=True)
+    ds = make_dataset(Scenario())
+    ds.to_netcdf(runs / "s3.nc")
+    out = tmp_path / "out"
+    out.mkdir()
+    fields = ["id", "status", "classification", "delta_phi", "front_velocity", "settlement",
+              "max_pressure_ratio"]  # fmt: skip
+    with (out / repro.BEFORE_FIX_CSV).open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fields)
+        w.writeheader()
+        w.writerow({"id": "s3", "status": "ok", "classification": "partial",
+                    "delta_phi": "0.0031", "front_velocity": "0.0123", "settlement": "0.004",
+                    "max_pressure_ratio": "1.01"})  # fmt: skip
+        w.writerow({"id": "s5", "status": "ok", "classification": "partial"})  # not rerun
+    text = repro.build_report(tmp_path / "runs", out, "test").read_text()
+    summary = analyze_dataset(ds)
+    section = text.split("## Before and after the fill fix")[1].split("## Per case")[0]
+    rows = [line for line in section.splitlines() if line.startswith("| s")]
+    assert len(rows) == 1 and rows[0].startswith("| s3 |")
+    assert f"partial → {summary['classification']}" in rows[0]
+    assert f"0.0031 → {summary['delta_phi']:.4f}" in rows[0]
+    assert f"12.3 → {summary['front_velocity'] * 1e3:.1f}" in rows[0]
+    # the fill line states the files' largest P'/σ0 at t = 0, as study computes it
+    case = next(c for c in repro.collect(tmp_path / "runs") if c.id == "s3")
+    start = interior.start_pressure_ratio(case.analysis.record)
+    assert start is not None
+    assert f"largest interior P'/σ0 at t = 0 is {start:.3f} (1 case;" in text
