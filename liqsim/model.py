@@ -17,14 +17,15 @@ from liqsim.config.derived import (
     time_step,
 )
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
-from liqsim.errors import InstabilityError, SpecError
+from liqsim.errors import InstabilityError
 from liqsim.grains.diagnostics import contact_stress_planes, layer_scalars, sublayer_fields
 from liqsim.grains.kernels import advance, forces_once
 from liqsim.grains.neighbors import build_neighbor_list
 from liqsim.grains.state import GrainState
 from liqsim.grains.wall import REST, WAVEFORM_CODES, wall_motion
-from liqsim.scales import GRAVITY, collision_time, diameter_range, sphere_mass
+from liqsim.scales import GRAVITY, diameter_range, sphere_mass
 from liqsim.scales import drag_relaxation_time as relaxation_time
+from liqsim.stability import OVERLAP_LIMIT, check_coupling, instability_message
 
 # Verlet-list skin in mean grain diameters (see docs/performance.md for the choice)
 SKIN_DIAMETERS = 0.1
@@ -32,8 +33,6 @@ SKIN_DIAMETERS = 0.1
 # relaxation time τ = κ0 ρ_s (1 − φ0)/η (docs/physics.md §4); docs/coupling.md has the measurement
 AUTO_COUPLING_FRACTION = 0.5
 MAX_AUTO_INTERVAL = 2000
-# overlap / smaller radius beyond which the contact law is meaningless: the run stops
-OVERLAP_LIMIT = 0.5
 
 
 def drag_relaxation_time(spec: RunSpec, kappa0: float, phi0: float) -> float:
@@ -161,17 +160,8 @@ class Model:
         self._calibrate_permeability(spec)
         self.update_interval = coupling_interval(spec, self.dt, self.kappa0, phi0)
         tau = drag_relaxation_time(spec, self.kappa0, phi0)
-        if self.update_interval * self.dt > tau and not spec.fluid.allow_unstable:
-            raise SpecError(
-                "fluid.update_interval",
-                self.update_interval,
-                f"Holding the seepage force for update_interval = {self.update_interval} steps "
-                f"= {self.update_interval * self.dt:.3g} s exceeds the drag relaxation time "
-                f"τ = {tau:.3g} s; the explicit coupling is unstable between τ and 2τ and "
-                "gives wrong answers before it blows up (docs/coupling.md). Use `auto` (τ/2), "
-                "at most τ/dt = "
-                f"{int(tau / self.dt)} steps, or set `fluid.allow_unstable: true` to study it.",
-            )
+        if not spec.fluid.allow_unstable:
+            check_coupling(self.dt, self.update_interval, tau)
         # P' = 0 (hydrostatic) and no seepage force until the first update
         self._wall_at_update = self.wall_x
         self.state.disp_x[:] = 0.0
@@ -320,55 +310,39 @@ class Model:
             return
         s = self.state
         ev = self.event
+        try:
+            out = advance(
+                n_steps, self.t, self.dt,
+                s.x, s.z, s.vx, s.vz, s.w, s.ax, s.az, s.aw,
+                s.r, s.inv_m, s.inv_inertia, s.mass, s.volume, self.ext_fx, self.ext_fz, s.wall_x0,
+                s.start, s.nbr, s.xi, self._fn, self._ft,
+                s.x_ref, s.z_ref, s.wall_ref, s.disp_x, s.disp_z,
+                s.n_mobile, s.width, self.skin, self.kn, self.kt, self.gamma, self.gamma_t, self.mu,
+                GRAVITY,
+                self.rho_f, self.water_level,
+                ev.code, ev.amplitude, ev.omega, ev.t_start, ev.x_start, ev.rec_t, ev.rec_x,
+                numba.get_num_threads(), OVERLAP_LIMIT, self.fluid is not None,
+            )  # fmt: skip
+        except MemoryError as exc:  # the neighbour grid of a state flung far apart
+            flung = "the grains were flung apart (the neighbour search ran out of memory)"
+            raise InstabilityError(self.instability_message(math.inf, flung)) from exc
         (
             done, self.t, s.start, s.nbr, s.xi, self._fn, self._ft, s.wall_ref, ov, nreb,
             self.wall_x, self.wall_u,
-        ) = advance(
-            n_steps, self.t, self.dt,
-            s.x, s.z, s.vx, s.vz, s.w, s.ax, s.az, s.aw,
-            s.r, s.inv_m, s.inv_inertia, s.mass, s.volume, self.ext_fx, self.ext_fz, s.wall_x0,
-            s.start, s.nbr, s.xi, self._fn, self._ft,
-            s.x_ref, s.z_ref, s.wall_ref, s.disp_x, s.disp_z,
-            s.n_mobile, s.width, self.skin, self.kn, self.kt, self.gamma, self.gamma_t, self.mu,
-            GRAVITY,
-            self.rho_f, self.water_level,
-            ev.code, ev.amplitude, ev.omega, ev.t_start, ev.x_start, ev.rec_t, ev.rec_x,
-            numba.get_num_threads(), OVERLAP_LIMIT, self.fluid is not None,
-        )  # fmt: skip
+        ) = out  # fmt: skip
         self.max_overlap = max(self.max_overlap, ov)
         self.n_rebuilds += nreb
         self.steps_done += done
         if done < n_steps:
             raise InstabilityError(self.instability_message(ov))
 
-    def instability_message(self, overlap: float) -> str:
+    def instability_message(self, overlap: float, what: str | None = None) -> str:
         """What went wrong, with the time step and its stability bound."""
-        t_col = collision_time(self.m_min, self.kn)
-        bound = math.sqrt(2.0) * t_col
-        what = (
-            "the grain state became non-finite"
-            if not math.isfinite(overlap)
-            else f"a contact overlap reached {overlap:.2f} of a grain radius "
-            f"(limit {OVERLAP_LIMIT})"
-        )
+        tau = None
         if self.fluid is not None:
             tau = drag_relaxation_time(self.spec, self.kappa0, self.phi0_fluid)
-            interval = self.update_interval * self.dt
-            if interval > tau:
-                return (
-                    f"The coupled run is unstable: at t = {self.t:.6g} s {what}. The seepage "
-                    f"force is held for fluid.update_interval = {self.update_interval} steps "
-                    f"= {interval:.3g} s, longer than the drag relaxation time τ = {tau:.3g} s; "
-                    "the explicit coupling is unstable beyond ~2τ (docs/coupling.md). Use "
-                    "`fluid.update_interval: auto` (τ/2)."
-                )
-        return (
-            f"The DEM is unstable: at t = {self.t:.6g} s {what}. The time step dt = "
-            f"{self.dt:.3g} s is {self.dt / t_col:.3g} t_col; the velocity-Verlet bound for "
-            f"k_n = {self.kn:.3g} N/m and the smallest grains is sqrt(2) t_col = {bound:.3g} s, "
-            f"and contacts are resolved well only below 0.2 t_col = {0.2 * t_col:.3g} s. Lower "
-            "`time.dt` or `time.dt_factor` (default 0.1), or stiffen `contact.kn` if the "
-            "overlaps come from a load the contacts cannot carry."
+        return instability_message(
+            self.t, self.dt, self.kn, self.m_min, overlap, what, tau, self.update_interval
         )
 
     def reset_timers(self) -> None:

@@ -154,6 +154,11 @@ def terminal_velocity(
     return kappa0 / viscosity * (1 - phi0) * (grain_density - fluid_density) * GRAVITY
 
 
+# a DEM step longer than this fraction of τ is unstable coupled even when the fluid updates
+# every step (measured 0.91-0.93 τ on a 10 cm column at rest; docs/coupling.md)
+DRAG_DT_LIMIT = 0.85
+
+
 def drag_relaxation_time(
     kappa0: float, grain_density: float, phi0: float, viscosity: float
 ) -> float:

@@ -26,7 +26,7 @@ from liqsim.config.derived import (
 )
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
-from liqsim.scales import diameter_moment, diameter_range
+from liqsim.scales import DRAG_DT_LIMIT, diameter_moment, diameter_range
 
 # dt_factor above which contacts are resolved by fewer than ~15 steps (docs/verification.md)
 SAFE_DT_FACTOR = 0.2
@@ -56,6 +56,15 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
                 f"fluid.update_interval = {fl.update_interval} steps = {interval:.3g} s exceeds "
                 f"the drag relaxation time τ = {tau:.3g} s; coupling becomes unstable between "
                 "τ and 2τ (docs/coupling.md). Use `auto` (τ/2)."
+            )
+    if fl.mode == "dpp":
+        tau = d.kappa0 * spec.grains.density * (1 - d.phi0) / fl.viscosity
+        if d.dt > DRAG_DT_LIMIT * tau:
+            out.append(
+                f"time step dt = {d.dt:.3g} s exceeds {DRAG_DT_LIMIT} τ = "
+                f"{DRAG_DT_LIMIT * tau:.3g} s: the coupled grains are unstable even with the "
+                "fluid updated every step (docs/coupling.md); the run refuses unless "
+                "`fluid.allow_unstable` (`contact.softening`, `time.dt_factor`)."
             )
     if fl.mode == "dpp" and fl.scheme == "explicit" and d.dt > d.explicit_dt_limit:
         out.append(

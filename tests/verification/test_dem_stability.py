@@ -75,6 +75,19 @@ def test_stable_step_passes_the_same_check(packing):
     assert np.isfinite(state.x).all()
 
 
+def _validate_run_allowed(tmp_path, spec: dict) -> tuple:
+    """`validate`, `run`, then `run` with `fluid.allow_unstable`: the three CLI results."""
+    cfg = tmp_path / "spec.yaml"
+    cfg.write_text(yaml.safe_dump(spec))
+    checked = CliRunner().invoke(app, ["validate", str(cfg)])
+    refused = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "a.nc"), "--quiet"])
+    assert not (tmp_path / "a.nc").exists()
+    spec = {**spec, "fluid": {**spec["fluid"], "allow_unstable": True}}
+    cfg.write_text(yaml.safe_dump(spec))
+    allowed = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "b.nc"), "--quiet"])
+    return checked, refused, allowed
+
+
 def test_coupling_interval_beyond_its_bound_is_stopped_with_clear_message(tmp_path):
     # k_n = 1e5, κ0 = 6.1e-11: auto = 5 steps (τ/2); 40 steps ≈ 3.7 τ is past the ~2τ bound
     spec = tiny_spec_dict(
@@ -82,17 +95,33 @@ def test_coupling_interval_beyond_its_bound_is_stopped_with_clear_message(tmp_pa
         shaking=[{"waveform": "one_minus_cos", "amplitude": 4.31e-4, "frequency": 12.0,
                   "duration": 1.0}],
     )  # fmt: skip
-    cfg = tmp_path / "bad_cadence.yaml"
-    cfg.write_text(yaml.safe_dump(spec))
-    res = CliRunner().invoke(app, ["validate", str(cfg)])
-    assert res.exit_code == 0 and "update_interval" in res.output  # warned
-    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "c.nc"), "--quiet"])
-    assert res.exit_code != 0  # refused before stepping
-    assert "update_interval = 40" in res.output and "τ" in res.output
-    assert "Traceback" not in res.output
+    checked, refused, allowed = _validate_run_allowed(tmp_path, spec)
+    assert checked.exit_code == 0 and "update_interval" in checked.output  # warned
+    assert refused.exit_code != 0  # refused before stepping
+    assert "update_interval = 40" in refused.output and "τ" in refused.output
+    assert "Traceback" not in refused.output
     # allowed on purpose, the run guard stops it once it diverges
-    spec["fluid"]["allow_unstable"] = True
-    cfg.write_text(yaml.safe_dump(spec))
-    res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(tmp_path / "d.nc"), "--quiet"])
-    assert res.exit_code != 0
-    assert "The coupled run is unstable" in res.output and "update_interval = 40" in res.output
+    assert allowed.exit_code != 0
+    assert "The coupled run is unstable" in allowed.output
+    assert "update_interval = 40" in allowed.output
+
+
+def test_time_step_near_the_drag_time_is_refused_even_coupled_every_step(tmp_path):
+    # k_n = 1e5 × 1e-2: dt = 8.41e-5 s = 0.95 τ (κ0 = 6.1e-11: τ = 8.8e-5 s), so `auto`
+    # couples every step and the interval (one step) is below τ; the grains still blow up
+    # (measured: stable at 0.91 τ, unstable from 0.93 τ; docs/coupling.md)
+    spec = tiny_spec_dict(
+        contact={"kn": 1.0e5, "kt": 2.64e5, "restitution": 0.5, "friction": 0.5,
+                 "softening": 1.0e-2},
+        fluid={"mode": "dpp", "permeability": 6.1e-11},
+        shaking=[{"waveform": "one_minus_cos", "amplitude": 4.31e-4, "frequency": 12.0,
+                  "duration": 0.5}],
+    )  # fmt: skip
+    checked, refused, allowed = _validate_run_allowed(tmp_path, spec)
+    assert checked.exit_code == 0 and "0.85 τ" in checked.output  # warned
+    assert refused.exit_code != 0 and "Traceback" not in refused.output
+    assert "time.dt" in refused.output and "contact.softening" in refused.output
+    # allowed on purpose, it does go unstable, and the message names dt against τ
+    assert allowed.exit_code != 0 and "Traceback" not in allowed.output
+    assert "The coupled run is unstable" in allowed.output
+    assert "of the drag relaxation time" in allowed.output
