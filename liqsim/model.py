@@ -291,13 +291,24 @@ class Model:
         s.vz[:n] *= factor
         s.w[:n] *= factor
 
+    def restart_clock(self, t: float = 0.0) -> None:
+        """Set the clock to `t` with no steps done; sub-layer velocities average from now."""
+        self.t = t
+        self.steps_done = 0
+        self.mean_velocities()
+
     def restart_fluid(self) -> None:
         """Set the pore fluid up afresh on the grains as they are: P' = 0, no seepage force.
 
-        φ0, κ0 and the grid's permeability are measured again on the current packing, the
-        compaction source counts displacements from now on, and the fluid's clock restarts.
+        With `fluid.water_level: top` the water table moves to the settled surface. φ0, κ0
+        and the grid's permeability are measured again on the current packing, the
+        compaction source counts displacements from now on, and the fluid's clock restarts
+        (in hpp only the water table and the buoyancy are updated).
         """
+        if self.spec.fluid.water_level == "top":  # the surface has settled
+            self.water_level = self.surface_height()
         if self.mode != "dpp":
+            self.refresh_forces()
             return
         self._setup_fluid()
         self.ext_fx[:] = 0.0
@@ -324,7 +335,10 @@ class Model:
                 numba.get_num_threads(), OVERLAP_LIMIT, self.fluid is not None,
             )  # fmt: skip
         except MemoryError as exc:  # the neighbour grid of a state flung far apart
-            flung = "the grains were flung apart (the neighbour search ran out of memory)"
+            flung = (
+                f"within the {n_steps} steps from there the grains were flung apart (the "
+                "neighbour search ran out of memory)"
+            )
             raise InstabilityError(self.instability_message(math.inf, flung)) from exc
         (
             done, self.t, s.start, s.nbr, s.xi, self._fn, self._ft, s.wall_ref, ov, nreb,

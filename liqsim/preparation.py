@@ -299,8 +299,7 @@ def fill_fluid(model, spec: RunSpec) -> float:
     model.restart_fluid()
     tol = kinetic_energy_tolerance(spec, model.state.n_mobile)
     coupled = settle(model, tol, FILL_RELAX_TIME, max_time)
-    model.t = t0
-    model.steps_done = 0
+    model.restart_clock(t0)
     return drained + coupled
 
 

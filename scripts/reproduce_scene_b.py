@@ -51,6 +51,7 @@ RATIO_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "settling_ratio
 # the summary of the runs made with the fluid fill before its fix (2026-12-15), kept to
 # compare with: docs/fidelity.md
 BEFORE_FIX_CSV = "scene_b_summary_before_fill_fix.csv"
+START_LIMIT = 0.1  # |P'/σ0| at t = 0 above which a case did not start at rest
 FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
 # columns of docs/reproduction/scene_b_summary.csv: the sweep summary's analysis fields
 # less those that repeat the shaking (amplitude, frequency come from the sweep) or say
@@ -328,21 +329,27 @@ def case_rows(cases: list[Case]) -> list[list[str]]:
 
 
 def fill_lines(cases: list[Case]) -> list[str]:
-    """How the runs started: the largest interior P'/σ0 at t = 0 over the cases present."""
-    starts = [c.start_ratio for c in cases if c.ok and c.start_ratio is not None]
+    """How the runs started: the largest interior |P'/σ0| at t = 0, and who starts unsettled."""
+    starts = {c.id: c.start_ratio for c in cases if c.ok and c.start_ratio is not None}
     text = (
         "**The fluid fill.** Runs made before 2026-12-18 started with an undrained elastic "
         "transient from the fluid fill (P'/σ0 ≈ 0.9–1.06 at t = 0 on this layer at "
-        "softening 1e-2); they were discarded and the sweep rerun with the fixed fill "
-        "(docs/fidelity.md), whose values before the fix are in "
-        f"`{BEFORE_FIX_CSV}` beside this file."
+        "softening 1e-2); the sweep is rerun with the fixed fill (docs/fidelity.md), and "
+        f"the values from before the fix are in `{BEFORE_FIX_CSV}` beside this file."
     )
     if starts:
         text += (
-            f" In the files here the largest interior P'/σ0 at t = 0 is {max(starts):.3f} "
-            f"({len(starts)} case{'' if len(starts) == 1 else 's'}; the column "
-            '"P\'/σ0 at t = 0" below).'
+            f" In the files here the largest interior |P'/σ0| at t = 0 is "
+            f"{max(starts.values()):.3f} ({len(starts)} case"
+            f'{"" if len(starts) == 1 else "s"}; the column "P\'/σ0 at t = 0" below).'
         )
+        unsettled = [k for k, v in starts.items() if v > START_LIMIT]
+        if unsettled:
+            text += (
+                f" **{', '.join(unsettled)} start{'s' if len(unsettled) == 1 else ''} above "
+                f"{START_LIMIT}: not at rest, as the old fill left a layer; rerun "
+                f"{'it' if len(unsettled) == 1 else 'them'}.**"
+            )
     return [text]
 
 

@@ -62,14 +62,14 @@ def interior_porosity(record: Record, row: int = 0, **kw: int) -> float | None:
 
 
 def start_pressure_ratio(record: Record, **kw: int) -> float | None:
-    """The largest P'/σ0 over the interior sub-layers at the first sample (t = 0).
+    """The largest |P'/σ0| over the interior sub-layers at the first sample (t = 0).
 
     A layer filled and at rest before the shaking starts at P' ≈ 0; a value near 1 means
-    the run began liquefied (the fluid-fill transient of docs/fidelity.md). None without
-    an interior.
+    the run began liquefied, a large negative P' that the column was still rebounding (the
+    fluid-fill transients of docs/fidelity.md). None without an interior.
     """
     mask = interior_mask(record.z, float(record.surface_height[0]), **kw)
     sigma0 = record.sigma0[mask]
     ratio = record.pressure[0][mask] / np.where(sigma0 > 0, sigma0, np.nan)
-    ratio = ratio[np.isfinite(ratio)]
+    ratio = np.abs(ratio[np.isfinite(ratio)])
     return float(ratio.max()) if ratio.size else None

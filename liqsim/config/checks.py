@@ -26,7 +26,7 @@ from liqsim.config.derived import (
 )
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
-from liqsim.scales import DRAG_DT_LIMIT, diameter_moment, diameter_range
+from liqsim.scales import DRAG_DT_LIMIT, diameter_moment, diameter_range, drag_relaxation_time
 
 # dt_factor above which contacts are resolved by fewer than ~15 steps (docs/verification.md)
 SAFE_DT_FACTOR = 0.2
@@ -49,7 +49,7 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
     fl = spec.fluid
     if fl.mode == "dpp" and fl.update_interval != "auto":
         # the held seepage force is an explicit drag: unstable beyond ~2 τ (docs/coupling.md)
-        tau = d.kappa0 * spec.grains.density * (1 - d.phi0) / fl.viscosity
+        tau = drag_relaxation_time(d.kappa0, spec.grains.density, d.phi0, fl.viscosity)
         interval = int(fl.update_interval) * d.dt
         if interval > tau:
             out.append(
@@ -58,7 +58,7 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
                 "τ and 2τ (docs/coupling.md). Use `auto` (τ/2)."
             )
     if fl.mode == "dpp":
-        tau = d.kappa0 * spec.grains.density * (1 - d.phi0) / fl.viscosity
+        tau = drag_relaxation_time(d.kappa0, spec.grains.density, d.phi0, fl.viscosity)
         if d.dt > DRAG_DT_LIMIT * tau:
             out.append(
                 f"time step dt = {d.dt:.3g} s exceeds {DRAG_DT_LIMIT} τ = "

@@ -72,16 +72,20 @@ def test_interior_leaves_out_two_sublayers_at_wall_and_surface():
     assert interior.interior_porosity(rec) == pytest.approx(INTERIOR, abs=1e-12)
 
 
-def test_start_pressure_ratio_is_the_interior_maximum_at_t0():
+def test_start_pressure_ratio_is_the_largest_interior_magnitude_at_t0():
     nt = record(lambda t: 0.0 * t).time.size
     sigma0 = np.linspace(1000.0, 0.0, NZ)
     pressure = np.zeros((nt, NZ))
     pressure[0, 5] = 0.3 * sigma0[5]  # interior
+    pressure[0, 7] = -0.25 * sigma0[7]  # interior, a rebound: smaller in magnitude
     pressure[0, 0] = 2.0 * sigma0[0]  # wall sub-layer: left out
     pressure[0, 13] = 5.0  # surface sub-layer: left out
     pressure[1:, 6] = sigma0[6]  # later samples: not t = 0
     rec = record(lambda t: 0.0 * t, pressure=pressure, sigma0=sigma0)
     assert interior.start_pressure_ratio(rec) == pytest.approx(0.3, rel=1e-12)
+    pressure[0, 7] = -0.45 * sigma0[7]
+    rec = record(lambda t: 0.0 * t, pressure=pressure, sigma0=sigma0)
+    assert interior.start_pressure_ratio(rec) == pytest.approx(0.45, rel=1e-12)
     assert interior.start_pressure_ratio(record(lambda t: 0.0 * t)) == 0.0
 
 

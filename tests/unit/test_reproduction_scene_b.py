@@ -143,4 +143,18 @@ def test_report_compares_with_the_runs_from_before_the_fill_fix(tmp_path):
     case = next(c for c in repro.collect(tmp_path / "runs") if c.id == "s3")
     start = interior.start_pressure_ratio(case.analysis.record)
     assert start is not None
-    assert f"largest interior P'/σ0 at t = 0 is {start:.3f} (1 case;" in text
+    assert f"largest interior |P'/σ0| at t = 0 is {start:.3f} (1 case;" in text
+
+
+def test_fill_line_flags_cases_that_did_not_start_at_rest():
+    def case(name, start):
+        c = repro.Case(name, Path(f"{name}.nc"), 4.31e-4, 7.61, status="ok")
+        c.start_ratio = start
+        return c
+
+    settled = repro.fill_lines([case("s1", 0.0012), case("s3", 0.004)])[0]
+    assert "largest interior |P'/σ0| at t = 0 is 0.004 (2 cases" in settled
+    assert "not at rest" not in settled
+    text = repro.fill_lines([case("s1", 0.0012), case("s2", 0.95)])[0]
+    assert "**s2 starts above 0.1: not at rest" in text
+    assert "(2 cases" in text and "0.950" in text

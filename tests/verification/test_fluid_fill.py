@@ -8,7 +8,7 @@ couples the fluid. In the drained limit a column that creeps at u has P'/σ0 ≈
 (docs/physics.md §4), so the fill's stopping rule (rms u_z < 1% of u_szC) bounds P'/σ0 at
 about 0.01; the tolerance here is twice that.
 
-The 10 × 10 cm layer has about 90 grains; the module takes about 10 s.
+The 10 × 10 cm layer has about 90 grains; the module takes about 15 s.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from conftest import tiny_spec_dict
 
 from liqsim.config import build_spec
 from liqsim.config.schema import RestEvent
+from liqsim.grains.state import GrainState
 from liqsim.model import Model
 from liqsim.preparation import (
     FILL_RELAX_TIME,
@@ -26,6 +27,7 @@ from liqsim.preparation import (
     fill_fluid,
     kinetic_energy_tolerance,
     load_or_prepare,
+    quench_drained,
     settle,
 )
 from liqsim.scales import GRAVITY
@@ -67,25 +69,54 @@ def _pressure_ratio(model: Model) -> np.ndarray:
     return p[rows] / sigma0[rows]
 
 
+def test_fill_starts_softened_layer_at_rest():
+    model = _model()
+    fill_fluid(model, model.spec)
+    ratio = _pressure_ratio(model)
+    assert ratio.size >= 2
+    assert np.abs(ratio).max() < TOLERANCE, ratio  # measured ≈ 5e-4 (2026-12-18)
+    assert model.t == 0.0 and model.steps_done == 0  # the fill is not part of the run
+
+
+def test_drained_stage_damps_the_column_to_rest():
+    """The quench runs past its minimum and ends below the creep limit, not at max_time."""
+    model = _model()
+    model.set_event(RestEvent(rest=1.0))
+    elapsed = quench_drained(model, model.spec, 5.0)
+    n = model.state.n_mobile
+    assert 2 * FILL_RELAX_TIME < elapsed < 1.0  # measured 0.17 s
+    assert np.sqrt(np.mean(model.state.vz[:n] ** 2)) < creep_limit(model, model.spec)
+
+
+def test_restarted_fluid_is_a_fresh_start_on_the_relaxed_packing():
+    """`restart_fluid` leaves what a new Model built on the relaxed grains would have."""
+    model = _model()
+    model.set_event(RestEvent(rest=1.0))
+    quench_drained(model, model.spec, 5.0)
+    model.restart_fluid()
+    state = GrainState.from_dict({k: np.copy(v) for k, v in model.state.to_dict().items()})
+    fresh = Model(model.spec, state)
+    for name in ("water_level", "phi0_fluid", "kappa0", "alpha", "update_interval"):
+        assert getattr(model, name) == pytest.approx(getattr(fresh, name), rel=1e-12), name
+    for name in ("permeability", "porosity", "pressure"):
+        np.testing.assert_allclose(
+            getattr(model.fluid, name), getattr(fresh.fluid, name), rtol=1e-12, atol=0
+        )
+    assert not model.fluid.pressure.any() and not model.ext_fz.any()
+    assert not model.state.disp_z.any() and model._since_update == 0
+    np.testing.assert_allclose(model.state.az, fresh.state.az, rtol=1e-9, atol=1e-9)
+
+
 @pytest.fixture(scope="module")
 def filled():
     model = _model()
-    relax = fill_fluid(model, model.spec)
-    return model, relax
-
-
-def test_fill_starts_softened_layer_at_rest(filled):
-    model, relax = filled
-    ratio = _pressure_ratio(model)
-    assert ratio.size >= 2
-    assert np.abs(ratio).max() < TOLERANCE, ratio
-    assert model.t == 0.0 and model.steps_done == 0  # the fill is not part of the run
-    assert relax > 2 * FILL_RELAX_TIME  # a drained stage and a coupled one
+    fill_fluid(model, model.spec)
+    return model
 
 
 def test_fill_stays_at_rest(filled):
     """No ringing left: the layer stays at P' ≈ 0 through 0.1 s at rest."""
-    model, _ = filled
+    model = filled
     model.set_event(RestEvent(rest=1.0))
     steps = int(round(0.01 / model.dt))
     worst = 0.0
