@@ -47,6 +47,8 @@ PRESETS: dict[str, dict[str, Any]] = {
 FAST_TOLERANCE = 0.10
 # a preset's time step stays at or below this fraction of the drag relaxation time τ
 MAX_DT_PER_TAU = 0.5
+# softened runs before this date started with the fluid-fill transient (docs/fidelity.md)
+FILL_FIX_DATE = "2026-12-18"
 # the ladder's measured errors of each preset (written by scripts/speed_accuracy.py)
 MEASURED_ERRORS_FILE = Path(__file__).with_name("fidelity_errors.json")
 
@@ -276,7 +278,13 @@ def describe_measured(level: str, data: dict[str, Any]) -> list[str]:
             + ("the reference's on every seed" if agrees else "differs from the reference's")
         )
     where = data.get("scene", "the speed-accuracy ladder")
-    lines.append(f"  (on {where}; docs/speed_accuracy.md, {data.get('date', 'undated')})")
+    date = str(data.get("date", "undated"))
+    lines.append(f"  (on {where}; docs/speed_accuracy.md, {date})")
+    if level != DEFAULT_LEVEL and date < FILL_FIX_DATE:
+        lines.append(
+            f"  measured before the fluid-fill fix of {FILL_FIX_DATE}: these softened runs "
+            "started with P'/σ0 ≈ 0.3; docs/fidelity.md has the setting rerun since"
+        )
     return lines
 
 

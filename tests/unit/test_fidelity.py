@@ -203,6 +203,11 @@ def test_validate_prints_the_ladders_measured_errors(tmp_path, monkeypatch):
     assert "ladder setting kn1e-3 (3 seeds), speed-up 11.5x" in out.output
     assert "front velocity     +3.1% ± 2.0% (within the reference's seed spread)" in out.output
     assert "delta phi          -12.0% ± 3.0% (real)" in out.output
+    # measured before the fill fix: said so; a later ladder is not flagged
+    assert "measured before the fluid-fill fix of 2026-12-18" in out.output
+    file.write_text(json.dumps({**data, "date": "2026-12-19 10:00 UTC"}))
+    out = runner.invoke(app, ["validate", str(write(tmp_path, {**BASE, "fidelity": "fast"}))])
+    assert "kn1e-3" in out.output and "fluid-fill fix" not in out.output
     # paper: the reference's own seed spread
     spread = {"front_velocity": {"mean": 0.0, "spread": 0.05}}
     data["presets"]["paper"] = {"preset": {}, "setting": "reference", "n_seeds": 3,
