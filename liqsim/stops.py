@@ -28,7 +28,8 @@ class FrontStop:
     """`until: {front_height: f}`: stop the event when the front reaches f·H.
 
     The front is the one `liqsim analyze` detects (`liqsim.analysis.front_height`, causal
-    time smoothing), evaluated on the samples of the current event every `every` samples.
+    time smoothing), evaluated on the samples of the current event every `every` samples;
+    the event stops at the first check after any sample's front reached f·H.
     """
 
     def __init__(self, fraction: float, every: int = 5):
@@ -64,8 +65,12 @@ class FrontStop:
         h = front_height(
             np.asarray(self.times), sim.z, np.asarray(self.u_sz), sim.attrs["u_terminal"]
         )
-        if np.isfinite(h[-1]) and h[-1] >= self.fraction * sim.layer_height:
-            raise StopEvent(f"front reached {h[-1]:.4g} m")
+        # any sample since the last check: a noisy front can cross and drop back between
+        # checks (the smoothing is causal, so earlier heights do not change)
+        recent = h[-self.every :]
+        reached = np.isfinite(recent) & (recent >= self.fraction * sim.layer_height)
+        if reached.any():
+            raise StopEvent(f"front reached {recent[reached][0]:.4g} m")
 
 
 def check_instability(sim: SampledRun) -> None:

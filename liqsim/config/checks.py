@@ -213,6 +213,9 @@ DERIVED_KEYS = {
     "steps": "`shaking` durations and `time.dt`/`time.dt_factor`",
     "grain_steps": "`shaking`, `time`, `layer.width`, `layer.height`",
     "est_wall_seconds": "`shaking`, `time`, `layer.width`, `layer.height`",
+    "deborah": "`fluid.compressibility`, `fluid.viscosity`, `fluid.permeability`, "
+    "`layer.height`, `shaking` frequency",
+    "restitution": "`contact.damping`, `contact.restitution`, `contact.kn`",
 }
 # derived quantities that may legitimately be infinite (an over-damped contact never ends)
 MAY_BE_INFINITE = ("contact_duration",)

@@ -109,9 +109,9 @@ def test_until_front_height_stops_event(tmp_path, one_thread):
     # a one-element array attribute reads back as a scalar
     assert np.atleast_1d(ds.attrs["event_end"])[0] == pytest.approx(t[-1])
     h = front_height(t, ds.z.values, ds.u_sz.values, ds.attrs["u_terminal"])
-    assert h[-1] >= FRONT_STOP * height
-    # and not earlier: below the trigger (or not yet detected) until the check before the
-    # stop (the condition is evaluated every 5 samples)
+    # reached at one of the samples since the last check (every 5 samples; the front is
+    # noisy and can drop back below between checks), and not earlier
+    assert np.any(h[-5:] >= FRONT_STOP * height)
     assert not np.any(h[:-5] >= FRONT_STOP * height)
     assert t[-1] > 0.3  # the column took its time to compact (first detection ~0.4 s)
 
