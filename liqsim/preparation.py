@@ -138,9 +138,14 @@ def check_finite(model, stage: str) -> None:
         )
 
 
+def check_steps(model) -> int:
+    """Time steps between two checks of a relaxation (`CHECK_INTERVAL`, at least one)."""
+    return max(1, int(round(CHECK_INTERVAL / model.dt)))
+
+
 def settle(model, tol: float, min_time: float, max_time: float) -> float:
     """Advance at rest until kinetic energy < tol (after min_time) or max_time; return time."""
-    steps = max(1, int(round(CHECK_INTERVAL / model.dt)))
+    steps = check_steps(model)
     t0 = model.t
     while True:
         model.advance(steps)
@@ -326,7 +331,7 @@ def quench_drained(model, spec: RunSpec, max_time: float) -> float:
     `FILL_RELAX_TIME`, the rms vertical speed measured before a quench is below
     `creep_limit`, or `max_time` has passed.
     """
-    steps = max(1, int(round(CHECK_INTERVAL / model.dt)))
+    steps = check_steps(model)
     limit = creep_limit(model, spec)
     n = model.state.n_mobile
     t0 = model.t

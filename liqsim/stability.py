@@ -21,10 +21,24 @@ from liqsim.scales import DRAG_DT_LIMIT, collision_time
 OVERLAP_LIMIT = 0.5
 
 
+def broken_coupling_bound(dt: float, update_interval: int, tau: float) -> str | None:
+    """The coupled bound a cadence breaks, None if neither.
+
+    "interval": the seepage force is held longer than τ; "step": the DEM step exceeds
+    `DRAG_DT_LIMIT` τ.
+    """
+    if update_interval * dt > tau:
+        return "interval"
+    if dt > DRAG_DT_LIMIT * tau:
+        return "step"
+    return None
+
+
 def check_coupling(dt: float, update_interval: int, tau: float) -> None:
     """Refuse a coupled cadence that is unstable: the interval or the step against τ."""
     interval = update_interval * dt
-    if interval > tau:
+    broken = broken_coupling_bound(dt, update_interval, tau)
+    if broken == "interval":
         raise SpecError(
             "fluid.update_interval",
             update_interval,
@@ -34,7 +48,7 @@ def check_coupling(dt: float, update_interval: int, tau: float) -> None:
             "it blows up (docs/coupling.md). Use `auto` (τ/2), at most τ/dt = "
             f"{int(tau / dt)} steps, or set `fluid.allow_unstable: true` to study it.",
         )
-    if dt > DRAG_DT_LIMIT * tau:
+    if broken == "step":
         raise SpecError(
             "time.dt",
             f"{dt:.3g}",
@@ -78,24 +92,24 @@ def instability_message(
         if not math.isfinite(overlap)
         else f"a contact overlap reached {overlap:.2f} of a grain radius (limit {OVERLAP_LIMIT})"
     )
-    if tau is not None:
+    broken = None if tau is None else broken_coupling_bound(dt, update_interval, tau)
+    if broken == "interval":
         interval = update_interval * dt
-        if interval > tau:
-            return (
-                f"The coupled run is unstable: at t = {t:.6g} s {what}. The seepage force is "
-                f"held for fluid.update_interval = {update_interval} steps = {interval:.3g} s, "
-                f"longer than the drag relaxation time τ = {tau:.3g} s; the explicit coupling "
-                "is unstable beyond ~2τ (docs/coupling.md). Use `fluid.update_interval: auto` "
-                "(τ/2)."
-            )
-        if dt > DRAG_DT_LIMIT * tau:
-            return (
-                f"The coupled run is unstable: at t = {t:.6g} s {what}. The DEM step dt = "
-                f"{dt:.3g} s is {dt / tau:.2f} of the drag relaxation time τ = {tau:.3g} s; "
-                "from about 0.9 τ the coupled grains are unstable even with the fluid "
-                "updated every step (docs/coupling.md). Soften the contacts less "
-                "(`contact.softening`) or lower `time.dt_factor`."
-            )
+        return (
+            f"The coupled run is unstable: at t = {t:.6g} s {what}. The seepage force is "
+            f"held for fluid.update_interval = {update_interval} steps = {interval:.3g} s, "
+            f"longer than the drag relaxation time τ = {tau:.3g} s; the explicit coupling "
+            "is unstable beyond ~2τ (docs/coupling.md). Use `fluid.update_interval: auto` "
+            "(τ/2)."
+        )
+    if broken == "step":
+        return (
+            f"The coupled run is unstable: at t = {t:.6g} s {what}. The DEM step dt = "
+            f"{dt:.3g} s is {dt / tau:.2f} of the drag relaxation time τ = {tau:.3g} s; "
+            "from about 0.9 τ the coupled grains are unstable even with the fluid "
+            "updated every step (docs/coupling.md). Soften the contacts less "
+            "(`contact.softening`) or lower `time.dt_factor`."
+        )
     return (
         f"The DEM is unstable: at t = {t:.6g} s {what}. The time step dt = {dt:.3g} s is "
         f"{dt / t_col:.3g} t_col; the velocity-Verlet bound for k_n = {kn:.3g} N/m and the "

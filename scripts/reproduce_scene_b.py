@@ -360,23 +360,20 @@ def before_fix_rows(cases: list[Case], path: Path) -> list[list[str]]:
     with path.open(newline="", encoding="utf-8") as f:
         before = {row["id"]: row for row in csv.DictReader(f)}
 
-    def old(row: dict[str, str], key: str) -> float | None:
-        try:
-            v = float(row.get(key) or "nan")
-        except ValueError:
-            return None
-        return v if math.isfinite(v) else None
-
     rows = []
     for c in cases:
         row = before.get(c.id)
         if not c.ok or row is None or row.get("status") != "ok":
             continue
+        old = Case(c.id, c.path, c.amplitude, c.frequency, status="ok", summary=row)
         pairs = [
-            (old(row, "delta_phi"), c.get("delta_phi"), ".4f", 1.0),
-            (old(row, "front_velocity"), c.get("front_velocity"), ".1f", 1e3),
-            (old(row, "settlement"), c.get("settlement"), ".2f", 1e3),
-            (old(row, "max_pressure_ratio"), c.get("max_pressure_ratio"), ".2f", 1.0),
+            (old.get(key), c.get(key), spec, scale)
+            for key, spec, scale in (
+                ("delta_phi", ".4f", 1.0),
+                ("front_velocity", ".1f", 1e3),
+                ("settlement", ".2f", 1e3),
+                ("max_pressure_ratio", ".2f", 1.0),
+            )
         ]
         rows.append(
             [c.id, f"{row.get('classification')} → {c.summary.get('classification')}"]

@@ -47,9 +47,10 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
             f"{spec.contact.kn:.3g} N/m; give `contact.restitution` instead when softening."
         )
     fl = spec.fluid
-    if fl.mode == "dpp" and fl.update_interval != "auto":
+    dpp = fl.mode == "dpp"
+    tau = drag_relaxation_time(d.kappa0, spec.grains.density, d.phi0, fl.viscosity) if dpp else 0
+    if dpp and fl.update_interval != "auto":
         # the held seepage force is an explicit drag: unstable beyond ~2 τ (docs/coupling.md)
-        tau = drag_relaxation_time(d.kappa0, spec.grains.density, d.phi0, fl.viscosity)
         interval = int(fl.update_interval) * d.dt
         if interval > tau:
             out.append(
@@ -57,16 +58,14 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
                 f"the drag relaxation time τ = {tau:.3g} s; coupling becomes unstable between "
                 "τ and 2τ (docs/coupling.md). Use `auto` (τ/2)."
             )
-    if fl.mode == "dpp":
-        tau = drag_relaxation_time(d.kappa0, spec.grains.density, d.phi0, fl.viscosity)
-        if d.dt > DRAG_DT_LIMIT * tau:
-            out.append(
-                f"time step dt = {d.dt:.3g} s exceeds {DRAG_DT_LIMIT} τ = "
-                f"{DRAG_DT_LIMIT * tau:.3g} s: the coupled grains are unstable even with the "
-                "fluid updated every step (docs/coupling.md); the run refuses unless "
-                "`fluid.allow_unstable` (`contact.softening`, `time.dt_factor`)."
-            )
-    if fl.mode == "dpp" and fl.scheme == "explicit" and d.dt > d.explicit_dt_limit:
+    if dpp and d.dt > DRAG_DT_LIMIT * tau:
+        out.append(
+            f"time step dt = {d.dt:.3g} s exceeds {DRAG_DT_LIMIT} τ = "
+            f"{DRAG_DT_LIMIT * tau:.3g} s: the coupled grains are unstable even with the "
+            "fluid updated every step (docs/coupling.md); the run refuses unless "
+            "`fluid.allow_unstable` (`contact.softening`, `time.dt_factor`)."
+        )
+    if dpp and fl.scheme == "explicit" and d.dt > d.explicit_dt_limit:
         out.append(
             f"fluid.scheme = explicit is unstable at dt = {d.dt:.3g} s > Δx²/(4D) = "
             f"{d.explicit_dt_limit:.3g} s; the run refuses unless `fluid.allow_unstable`."

@@ -13,14 +13,19 @@ from liqsim.stops import FrontStop, StopEvent
 H = 0.2  # layer height (m); the stop is at 0.4 H = 0.08 m
 
 
+def _sim() -> SimpleNamespace:
+    """What FrontStop reads of a running simulation (the heights come from `front_height`)."""
+    return SimpleNamespace(model=SimpleNamespace(t=0.0), last={"u_sz": np.zeros(3)},
+                           z=np.zeros(3), attrs={"u_terminal": 1e-3}, layer_height=H)  # fmt: skip
+
+
 def _feed(monkeypatch, heights: list[float], every: int = 5) -> int | None:
     """Feed samples whose detected front is `heights`; the sample index the event stops at."""
     monkeypatch.setattr(
         liqsim.analysis, "front_height", lambda t, z, u, ut: np.asarray(heights[: len(t)])
     )
     stop = FrontStop(0.4, every=every)
-    sim = SimpleNamespace(model=SimpleNamespace(t=0.0), last={"u_sz": np.zeros(3)},
-                          z=np.zeros(3), attrs={"u_terminal": 1e-3}, layer_height=H)  # fmt: skip
+    sim = _sim()
     for i in range(len(heights)):
         sim.model.t = 0.01 * i
         try:
@@ -51,8 +56,7 @@ def test_the_message_names_the_first_height_that_reached_it(monkeypatch, every):
         liqsim.analysis, "front_height", lambda t, z, u, ut: np.asarray(heights[: len(t)])
     )
     stop = FrontStop(0.4, every=every)
-    sim = SimpleNamespace(model=SimpleNamespace(t=0.0), last={"u_sz": np.zeros(3)},
-                          z=np.zeros(3), attrs={"u_terminal": 1e-3}, layer_height=H)  # fmt: skip
+    sim = _sim()
     with pytest.raises(StopEvent, match="front reached 0.09 m"):
         for _ in heights:
             stop(sim)
