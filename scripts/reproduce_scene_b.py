@@ -8,9 +8,12 @@ the report from the result files:
     python scripts/reproduce_scene_b.py --report-only [--runs-dir DIR]
 
 Every number of the report and of docs/reproduction/scene_b_summary.csv is computed here
-from the result files (`liqsim analyze` in memory; the files are not modified); a case
-whose file is missing or incomplete shows as "not run". A sweep this long is run over
-several sittings (`--resume`); the report states how many cases it holds.
+from the result files (`liqsim analyze` in memory; the files are not modified). A sweep this
+long is run over several sittings (`--resume`), and result files (11 MB a case, not in git)
+need not survive from one checkout to the next: a case whose file is missing or incomplete
+keeps the row the committed docs/reproduction/scene_b_summary.csv holds for it (marked
+"kept" in the report), and shows as "not run" only where that has none either. The report
+states how many cases it holds and how many of them are kept rows.
 """
 
 from __future__ import annotations
@@ -52,6 +55,8 @@ RATIO_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "settling_ratio
 # compare with: docs/fidelity.md
 BEFORE_FIX_CSV = "scene_b_summary_before_fill_fix.csv"
 START_LIMIT = 0.1  # |P'/σ0| at t = 0 above which a case did not start at rest
+SUMMARY_CSV = "scene_b_summary.csv"
+KEPT = "kept"  # Case.source of a case read back from the committed summary row
 FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
 # columns of docs/reproduction/scene_b_summary.csv: the sweep summary's analysis fields
 # less those that repeat the shaking (amplitude, frequency come from the sweep) or say
@@ -59,6 +64,12 @@ FIGURES = ("scene_b_delta_phi.png", "scene_b_front.png", "scene_b_map.png")
 SUMMARY_KEYS = tuple(
     k for k in SUMMARY_FIELDS if k not in {"amplitude", "frequency", "deborah", "pga", "n_fronts"}
 ) + ("z0", "t_e_theory")  # the front's start height and its t_e: the front model's inputs
+# what a kept row needs beyond the analysis' fields to stand in for its file in every table
+# but the settlement budget's (which reads the record): the ratios, the start, the cost
+EXTRA_KEYS = RATIO_KEYS + ("start_ratio", "grain_steps", "fidelity", "softening", "n_grains",
+                           "packing_phi0", "budget_before", "budget_during", "budget_after",
+                           "budget_rate_during")  # fmt: skip
+CASE_FIELDS = ("start_ratio", "grain_steps", "softening", "packing_phi0")  # floats on Case
 
 
 @dataclass
@@ -81,6 +92,11 @@ class Case:
     analysis: Any = None
     budget: SettlementBudget | None = None  # settlement before / during / after the front
     start_ratio: float | None = None  # largest interior P'/σ0 at t = 0 (the fluid fill)
+    source: str = "file"  # or KEPT: read back from the committed summary row
+
+    @property
+    def kept(self) -> bool:
+        return self.ok and self.source == KEPT
 
     @property
     def ok(self) -> bool:
@@ -100,8 +116,49 @@ class Case:
 _rel = report_tools.rel
 
 
-def collect(runs_dir: Path) -> list[Case]:
-    """Every case of the sweep, analysed where its result file is complete."""
+def _cell(value: str) -> Any:
+    """A summary CSV cell as the analysis summary held it: None, a bool, a number or text."""
+    if value == "":
+        return None
+    if value in ("True", "False"):
+        return value == "True"
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
+def read_kept(path: Path) -> dict[str, dict[str, Any]]:
+    """The finished cases of a committed summary CSV (status ok), id -> typed row."""
+    if not path.is_file():
+        return {}
+    with path.open(newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    return {r["id"]: {k: _cell(v) for k, v in r.items()} for r in rows if r.get("status") == "ok"}
+
+
+def kept_case(case: Case, row: dict[str, Any]) -> Case:
+    """`case` filled from its committed summary row (its result file is not here)."""
+    case.status, case.source = "ok", KEPT
+    case.summary = {k: v for k, v in row.items() if k not in ("id", "status")}
+    for name in CASE_FIELDS:
+        v = row.get(name)
+        setattr(case, name, v if isinstance(v, float) else None)
+    wall, threads, grains = row.get("wall_seconds"), row.get("threads"), row.get("n_grains")
+    case.wall_seconds = wall if isinstance(wall, float) else None
+    case.threads = int(threads) if isinstance(threads, float) else None
+    case.n_grains = int(grains) if isinstance(grains, float) else None
+    case.fidelity = str(row.get("fidelity") or "")
+    parts = [row.get(f"budget_{k}") for k in ("before", "during", "after", "rate_during")]
+    if all(isinstance(v, float) for v in parts):
+        case.budget = SettlementBudget(*parts)
+    return case
+
+
+def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> list[Case]:
+    """Every case of the sweep, analysed where its result file is complete, else from its
+    `kept` summary row (read_kept) where it has one."""
+    kept = kept or {}
     sweep = load_sweep(REPO / SWEEP)
     out = []
     for c in sweep.cases:
@@ -136,11 +193,29 @@ def collect(runs_dir: Path) -> list[Case]:
                 case.status = "ok"
             except (LiqsimError, KeyError, ValueError, OSError) as exc:
                 case.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
+        if not case.ok and c.id in kept:
+            case = kept_case(case, kept[c.id])
         out.append(case)
     return out
 
 
 fmt = report_tools.fmt
+
+
+def kept_lines(cases: list[Case]) -> list[str]:
+    """Which cases stand on their committed summary row instead of a result file."""
+    kept = [c.id for c in cases if c.kept]
+    if not kept:
+        return []
+    return [
+        "",
+        f"**Kept rows.** {', '.join(kept)}: the result file is not under the runs folder of "
+        f"this build, so the case's numbers are its row in the committed `{SUMMARY_CSV}` "
+        f'(classification marked "({KEPT})"), written when its file was analysed. They enter '
+        "every table and figure but the settling map, which needs the record. `liqsim sweep "
+        "--resume` runs such a case again (its file is missing), and the new file's numbers "
+        "then replace the row.",
+    ]
 
 
 def budget_of(analysis: Any) -> SettlementBudget | None:
@@ -214,15 +289,27 @@ def off_band_lines(cases: list[Case]) -> list[str]:
 
 def write_summary(cases: list[Case], path: Path) -> None:
     """docs/reproduction/scene_b_summary.csv: one row per case, the analysis' numbers."""
-    cols = ["id", "status", "amplitude", "frequency", *SUMMARY_KEYS, "wall_seconds", "threads"]
+    cols = ["id", "status", "amplitude", "frequency", *SUMMARY_KEYS, *EXTRA_KEYS,
+            "wall_seconds", "threads"]  # fmt: skip
+
+    def cell(v: Any) -> Any:
+        return "" if v is None else (f"{v:.6g}" if isinstance(v, float) else v)
+
     with path.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(cols)
         for c in cases:
             row: list[Any] = [c.id, c.status, f"{c.amplitude:.6g}", f"{c.frequency:.6g}"]
-            for k in SUMMARY_KEYS:
-                v = c.summary.get(k) if c.ok else None
-                row.append("" if v is None else (f"{v:.6g}" if isinstance(v, float) else v))
+            extra: dict[str, Any] = {}
+            if c.ok:
+                extra = {k: c.summary.get(k) for k in RATIO_KEYS}
+                extra |= {k: getattr(c, k) for k in CASE_FIELDS}
+                extra |= {"fidelity": c.fidelity or None, "n_grains": c.n_grains}
+                if c.budget is not None:
+                    for k in ("before", "during", "after", "rate_during"):
+                        extra[f"budget_{k}"] = float(getattr(c.budget, k))
+            row += [cell(c.summary.get(k) if c.ok else None) for k in SUMMARY_KEYS]
+            row += [cell(extra.get(k)) for k in EXTRA_KEYS]
             row += [fmt(c.wall_seconds, ".1f") if c.ok else "", c.threads or ""]
             w.writerow(row)
 
@@ -295,8 +382,9 @@ def front_figure(cases: list[Case], path: Path) -> bool:
 
 def map_figure(cases: list[Case], path: Path) -> str | None:
     """The u_sz/u_szC depth-time map of MAP_CASE (or of the first case run)."""
-    case = next((c for c in cases if c.id == MAP_CASE and c.ok), None)
-    case = case or next((c for c in cases if c.ok), None)
+    drawn = [c for c in cases if c.ok and c.analysis is not None]  # a kept row has no record
+    case = next((c for c in drawn if c.id == MAP_CASE), None)
+    case = case or next(iter(drawn), None)
     if case is None:
         return None
     fig, (ax,) = report_tools.figure(1, 4.0)
@@ -317,7 +405,8 @@ def case_rows(cases: list[Case]) -> list[list[str]]:
         rows.append([
             c.id, f"{c.amplitude * 100:.4g}", f"{c.frequency:g}", fmt(c.get("gamma"), ".3f"),
             fmt(c.get("seismic_power"), ".3g"),
-            str(c.summary.get("classification")) if c.ok else c.status,
+            (f"{c.summary.get('classification')} ({KEPT})" if c.kept
+             else str(c.summary.get("classification")) if c.ok else c.status),
             fmt(c.get("delta_phi"), ".4f"), fmt(bal, ".2f"),
             fmt(c.get("front_velocity"), ".1f", 1e3), fmt(ratio, ".2f"),
             fmt(c.get("t_i"), ".2f"), fmt(c.get("z0"), ".2f"), fmt(c.get("t_e"), ".1f"),
@@ -437,8 +526,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     for name in FIGURES:
         (out_dir / name).unlink(missing_ok=True)
-    cases = collect(runs_dir)
-    write_summary(cases, out_dir / "scene_b_summary.csv")
+    cases = collect(runs_dir, read_kept(out_dir / SUMMARY_CSV))
+    write_summary(cases, out_dir / SUMMARY_CSV)
     fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
     has_front = front_figure(cases, out_dir / FIGURES[1])
     map_case = map_figure(cases, out_dir / FIGURES[2])
@@ -462,6 +551,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"of wall time ({gsteps:.3g} grain-steps), "
         f"{(wall / len(done) / 60) if done else 0:.1f} min a case on average. The sweep runs "
         'over several sittings with `--resume`; a missing case reads "not run".',
+        *kept_lines(cases),
         "",
         "Setup (docs/physics.md §5 B; `configs/scene_b.yaml`): 0.4 m × 1.44 m, dpp, "
         "κ0 = 6.6e-11 m², X = A(1 − cos ωt) for 20 s; the packing by the paper's protocol "

@@ -115,13 +115,19 @@ def test_off_band_lines_name_the_larger_factor_and_its_direction():
     assert f[0] == pytest.approx(f[3], rel=1e-12) and f[1] == pytest.approx(0.004 / 0.0024)
 
 
-def test_report_compares_with_the_runs_from_before_the_fill_fix(tmp_path):
+def _s3_run(tmp_path: Path):
+    """A synthetic s3 result file (a front rising over 10 s) under tmp_path/runs/scene_b."""
     runs = tmp_path / "runs" / "scene_b"
     runs.mkdir(parents=True)
     ds = make_dataset(Scenario())
     ds.to_netcdf(runs / "s3.nc")
     out = tmp_path / "out"
     out.mkdir()
+    return runs, ds, out
+
+
+def test_report_compares_with_the_runs_from_before_the_fill_fix(tmp_path):
+    _, ds, out = _s3_run(tmp_path)
     fields = ["id", "status", "classification", "delta_phi", "front_velocity", "settlement",
               "max_pressure_ratio"]  # fmt: skip
     with (out / repro.BEFORE_FIX_CSV).open("w", newline="") as fh:
@@ -158,3 +164,34 @@ def test_fill_line_flags_cases_that_did_not_start_at_rest():
     text = repro.fill_lines([case("s1", 0.0012), case("s2", 0.95)])[0]
     assert "**s2 starts above 0.1: not at rest" in text
     assert "(2 cases" in text and "0.950" in text
+
+
+def test_a_case_whose_file_is_gone_keeps_its_committed_row(tmp_path):
+    """Result files do not survive every checkout: the committed summary row stands in."""
+    runs, ds, out = _s3_run(tmp_path)
+    repro.build_report(tmp_path / "runs", out, "test")
+    first = _rows(out / repro.SUMMARY_CSV)["s3"]
+    (runs / "s3.nc").unlink()
+    text = repro.build_report(tmp_path / "runs", out, "test").read_text()
+    again = _rows(out / repro.SUMMARY_CSV)["s3"]
+    assert again == first  # the row survives a rebuild without its file, unchanged
+    assert "Results present: 1 of 20 cases" in text
+    assert "**Kept rows.** s3:" in text
+    summary = analyze_dataset(ds)
+    row = next(x for x in text.split("## Per case")[1].splitlines() if x.startswith("| s3 |"))
+    assert f"| {summary['classification']} (kept) |" in row
+    assert f"| {summary['delta_phi']:.4f} |" in row
+    assert f"| {summary['front_velocity'] * 1e3:.1f} |" in row
+    case = next(
+        c
+        for c in repro.collect(tmp_path / "runs", repro.read_kept(out / "scene_b_summary.csv"))
+        if c.id == "s3"
+    )
+    assert case.kept and case.analysis is None
+    assert case.summary["liquefied"] is bool(summary["liquefied"])  # a bool, not the text
+    assert case.budget is not None
+    assert case.budget.during == pytest.approx(float(first["budget_during"]))
+    assert not (out / "scene_b_map.png").exists()  # the map needs the record
+    # a case never run stays "not run"; an unfinished row is not kept
+    assert _rows(out / repro.SUMMARY_CSV)["s1"]["status"] == "not run"
+    assert "s1" not in repro.read_kept(out / repro.SUMMARY_CSV)
