@@ -12,7 +12,11 @@ Runs the ladder `configs/sweep_speed_accuracy.yaml` (scene A at half width, dpp,
   setting with its spread;
 - docs/speed_accuracy.md: the tables, how they were made, the reading, the presets;
 - liqsim/config/fidelity_errors.json: the measured errors of each preset of
-  liqsim/config/fidelity.py, which `liqsim validate` prints.
+  liqsim/config/fidelity.py, which `liqsim validate` prints;
+- docs/speed_accuracy_runs.csv: one row per finished run (its summary, passage velocity,
+  wall time and threads). Result files are not in git and need not survive from one
+  checkout to the next: a case with no finished run here keeps its row from this file
+  (named as kept in the report), so a ladder spread over several sittings loses nothing.
 
 It decides from the data which ladder setting qualifies as `fast` (the cheapest whose
 front velocity and Δφ errors are within 10% or within the reference's seed spread, with the
@@ -44,6 +48,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 SWEEP = ROOT / "configs" / "sweep_speed_accuracy.yaml"
 REFERENCE = "reference"
+RUNS_CSV = "speed_accuracy_runs.csv"  # per-run rows, in docs/ beside the report
+KEPT = "_kept"  # marks a row read back from RUNS_CSV (its result file is not here)
 # metrics per run: summary key (settling_ratio = settling_velocity / u_terminal) -> label
 METRICS = {
     "front_velocity": "front velocity",
@@ -270,9 +276,12 @@ def preset_knobs(base: Path) -> dict[str, dict[str, Any]]:
     return out
 
 
-def read_rows(results: Path, case_ids: list[str]) -> tuple[list[dict[str, Any]], list[str]]:
+def read_rows(
+    results: Path, case_ids: list[str], kept: dict[str, dict[str, Any]] | None = None
+) -> tuple[list[dict[str, Any]], list[str]]:
     """Finished runs (summary.csv rows with status ok, else the summary stored in a
-    complete result file) and the ids of the cases with no finished run."""
+    complete result file, else the case's `kept` row, marked KEPT) and the ids of the cases
+    with none of these."""
     from liqsim.sweep.results import is_complete, result_state, stored_summary
 
     by_id: dict[str, dict[str, Any]] = {}
@@ -292,11 +301,33 @@ def read_rows(results: Path, case_ids: list[str]) -> tuple[list[dict[str, Any]],
                 state = result_state(path) or {}
                 row = {**stored, "id": case_id, "wall_seconds": state.get("wall_seconds"),
                        "threads": state.get("threads")}  # fmt: skip
-        if row is None or not is_complete(path):
+        if row is not None and is_complete(path):
+            rows.append({**row, "id": case_id, "passage_velocity": passage_velocity_of(path)})
+        elif case_id in (kept or {}):
+            rows.append({**kept[case_id], "id": case_id, KEPT: True})
+        else:
             missing.append(case_id)
-            continue
-        rows.append({**row, "id": case_id, "passage_velocity": passage_velocity_of(path)})
     return rows, missing
+
+
+def read_kept(path: Path) -> dict[str, dict[str, Any]]:
+    """The rows of a per-run CSV (write_runs), id -> row; empty where there is none."""
+    if not path.is_file():
+        return {}
+    with path.open(newline="", encoding="utf-8") as f:
+        return {row["id"]: row for row in csv.DictReader(f)}
+
+
+def write_runs(rows: list[dict[str, Any]], path: Path) -> None:
+    """One row per finished run, every column it has (KEPT left out), in the given order."""
+    cols: list[str] = []
+    for row in rows:
+        cols += [k for k in row if k != KEPT and k not in cols]
+    with path.open("w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, cols, restval="", extrasaction="ignore")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: "" if v is None else v for k, v in row.items() if k != KEPT})
 
 
 def passage_velocity_of(path: Path) -> float:
@@ -534,6 +565,7 @@ def markdown(
     command: str,
     date: str,
     front: dict[str, Any] | None,
+    kept: list[str] | None = None,
 ) -> str:
     from liqsim.config.fidelity import PRESETS, _same_knobs
 
@@ -611,6 +643,12 @@ def markdown(
         )
     if missing:
         lines += ["", f"Missing (not finished when this was generated): {', '.join(missing)}."]
+    if kept:
+        lines += [
+            "",
+            f"Kept rows (their result files were not present; the numbers are their rows in "
+            f"`docs/{RUNS_CSV}`, written when the files were analysed): {', '.join(kept)}.",
+        ]
     lines += ["", "![error against wall time](speed_accuracy.png)", "", "## Reading", ""]
     lines += reading(settings, tolerance, front)
     lines += ["", "## Presets (`fidelity:`, liqsim/config/fidelity.py)", ""]
@@ -746,7 +784,8 @@ def main(argv: list[str] | None = None) -> int:
         if rc != 0:
             print(f"warning: the sweep exited {rc}; failed cases show as missing", flush=True)
     results = args.runs_dir / sweep.out_dir.name if args.runs_dir else sweep.out_dir
-    rows, missing = read_rows(results, [c.id for c in sweep.cases])
+    rows, missing = read_rows(results, [c.id for c in sweep.cases], read_kept(args.docs / RUNS_CSV))
+    kept = [str(r["id"]) for r in rows if r.get(KEPT)]
     settings = aggregate(rows, expected, knobs)
     presets = preset_knobs(sweep.base)
     tolerance = FAST_TOLERANCE
@@ -761,8 +800,9 @@ def main(argv: list[str] | None = None) -> int:
     args.docs.mkdir(parents=True, exist_ok=True)
     write_csv(settings, args.docs / "speed_accuracy.csv")
     chart(settings, tolerance, args.docs / "speed_accuracy.png")
-    md = markdown(settings, verdicts, presets, missing, tolerance, command, date, front)
+    md = markdown(settings, verdicts, presets, missing, tolerance, command, date, front, kept)
     (args.docs / "speed_accuracy.md").write_text(md)
+    write_runs(rows, args.docs / RUNS_CSV)
     scene = "scene A at half width (0.4 m x 0.28 m), dpp, Gamma = 0.25, 10 s"
     data = measured_errors(settings, presets, scene, date)
     errors_file = args.errors_file or MEASURED_ERRORS_FILE

@@ -360,3 +360,37 @@ def test_the_ladder_names_every_preset_setting():
     assert all(n == 3 for n in expected.values())
     for level, preset in presets.items():
         assert any(fid._same_knobs(k, preset) for k in knobs_by_setting.values()), level
+
+
+def test_the_script_keeps_the_rows_of_runs_whose_files_are_gone(tmp_path):
+    """A ladder spread over sittings: a run whose file is not in this checkout keeps its
+    committed row (docs/speed_accuracy_runs.csv), marked; one never run stays missing."""
+    from synthetic import Scenario, make_dataset
+
+    sa = _script()
+    results = tmp_path / "runs"
+    results.mkdir()
+    make_dataset(Scenario()).to_netcdf(results / "reference_s1.nc")
+    with (results / "summary.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, list(_row("reference_s1", 1e-3, 0.01, 10.0)))
+        w.writeheader()
+        w.writerow(_row("reference_s1", 1.0e-3, 0.010, 1500.0))
+    runs_csv = tmp_path / sa.RUNS_CSV
+    kept_row = _row("reference_s2", 1.1e-3, 0.011, 1400.0)
+    sa.write_runs([{**kept_row, sa.KEPT: True}], runs_csv)
+    kept = sa.read_kept(runs_csv)
+    assert set(kept) == {"reference_s2"} and sa.KEPT not in kept["reference_s2"]
+    ids = ["reference_s1", "reference_s2", "reference_s3"]
+    rows, missing = sa.read_rows(results, ids, kept)
+    assert [r["id"] for r in rows] == ["reference_s1", "reference_s2"]
+    assert missing == ["reference_s3"]
+    assert not rows[0].get(sa.KEPT) and rows[1][sa.KEPT] is True
+    assert rows[1]["front_velocity"] == repr(1.1e-3)  # the committed number, unchanged
+    # written back, read again: the same rows, so a rebuild without the files loses nothing
+    sa.write_runs(rows, runs_csv)
+    again = sa.read_kept(runs_csv)
+    assert set(again) == {"reference_s1", "reference_s2"}
+    assert again["reference_s2"]["delta_phi"] == kept_row["delta_phi"]
+    settings = sa.aggregate(list(again.values()), {"reference": 3})
+    assert settings["reference"].n == 2
+    assert settings["reference"].stats["front_velocity"][0] == pytest.approx(1.05e-3)
