@@ -9,13 +9,18 @@ sweep), then builds the report from the result files:
     python scripts/reproduce_scene_a.py --report-only [--runs-dir DIR]
 
 Every number of the report is computed here from the result files it names (the metric
-definitions are in liqsim/analysis/study.py and repeated in the report); a case whose
-file is missing or incomplete shows as "not run". Figures go beside the report as PNG.
+definitions are in liqsim/analysis/study.py and repeated in the report). Figures go beside
+the report as PNG. Result files are not in git and need not survive from one checkout to
+the next, so every measured case is also written to docs/reproduction/scene_a_cases.json
+(its settings, numbers and the curves the figures draw, thinned); a case whose file is
+missing or incomplete keeps its entry there (marked "kept") and shows as "not run" only
+where it has none. The front run's maps need its file.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import math
 import sys
 import time
@@ -62,6 +67,9 @@ FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory (issue 11)
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance (issue 11)
 DRAINED_TOLERANCE = 0.10  # drained-relation slope within 1 ± this
 NOT_RUN = "not run"
+KEPT_JSON = "scene_a_cases.json"  # the measured cases, beside the report (read_kept)
+KEPT = "kept"
+KEPT_POINTS = 301  # a kept time series is thinned to at most this many samples
 FIGURES = (
     "scene_a_threshold.png",
     "scene_a_compaction.png",
@@ -86,10 +94,23 @@ class CaseResult:
     # why the analysis failed
     analysis: Any = None
     analysis_error: str | None = None
+    source: str = "file"  # or KEPT: read back from KEPT_JSON (no file, no analysis)
 
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    @property
+    def kept(self) -> bool:
+        return self.ok and self.source == KEPT
+
+    @property
+    def classification(self) -> str | None:
+        """`analyze`'s classification (reserve sweep), from the analysis or the kept entry."""
+        if self.analysis is not None:
+            return str(self.analysis.summary.get("classification"))
+        value = self.metrics.get("classification")
+        return None if value is None else str(value)
 
     def get(self, key: str) -> float | None:
         value = self.metrics.get(key) if self.ok else None
@@ -177,12 +198,65 @@ def failed_cases(summary: Path) -> dict[str, str]:
     return {r["id"]: r.get("error") or "failed" for r in rows if r.get("status") == "failed"}
 
 
-def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
-    """Every case of the four sweeps (`SWEEPS`), measured where its result file is complete.
+def _key(res: CaseResult) -> str:
+    return f"{res.sweep}/{res.id}"
+
+
+def _thin(series: dict[str, np.ndarray]) -> dict[str, list[float]]:
+    """The figures' curves as JSON lists, the time series thinned to <= KEPT_POINTS."""
+    step = max(1, math.ceil(len(series.get("time", [])) / KEPT_POINTS))
+    out = {}
+    for name, values in series.items():
+        v = np.asarray(values, dtype=float)
+        v = v[::step] if name in ("time", "relative") else v
+        out[name] = [None if not math.isfinite(x) else float(x) for x in v]
+    return out
+
+
+def write_kept(groups: dict[str, list[CaseResult]], path: Path) -> None:
+    """KEPT_JSON: every measured case (from a file or kept before), key "sweep/id"."""
+    data = {}
+    for cases in groups.values():
+        for c in cases:
+            if not c.ok:
+                continue
+            metrics = dict(c.metrics)
+            if c.classification is not None:
+                metrics["classification"] = c.classification
+            metrics = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                       for k, v in metrics.items()}  # fmt: skip
+            data[_key(c)] = {"settings": c.settings, "metrics": metrics,
+                             "series": _thin(c.series)}  # fmt: skip
+    path.write_text(json.dumps(data, indent=0, ensure_ascii=False) + "\n", encoding="utf-8")
+
+
+def read_kept(path: Path) -> dict[str, dict[str, Any]]:
+    """KEPT_JSON's entries ("sweep/id" -> settings, metrics, series); empty without one."""
+    if not path.is_file():
+        return {}
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+def kept_result(res: CaseResult, entry: dict[str, Any]) -> CaseResult:
+    """`res` filled from its kept entry (its result file is not here)."""
+    res.status, res.source = "ok", KEPT
+    res.settings = dict(entry.get("settings") or res.settings)
+    res.metrics = {k: (math.nan if v is None else v) for k, v in entry["metrics"].items()}
+    res.series = {k: np.array([math.nan if x is None else x for x in v], dtype=float)
+                  for k, v in (entry.get("series") or {}).items()}  # fmt: skip
+    return res
+
+
+def collect(
+    runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None
+) -> tuple[dict[str, list[CaseResult]], Any]:
+    """Every case of the four sweeps (`SWEEPS`), measured where its result file is complete,
+    else from its `kept` entry (read_kept) where it has one.
 
     Returns the cases per sweep and the front run's dataset (the reserve sweep's
     `FRONT_CASE`; None when it is not there).
     """
+    kept = kept or {}
     out: dict[str, list[CaseResult]] = {}
     front_ds = None
     for name, rel in SWEEPS.items():
@@ -217,6 +291,8 @@ def collect(runs_dir: Path) -> tuple[dict[str, list[CaseResult]], Any]:
                     pass
                 changed = [k for k, v in settings.items() if res.settings.get(k) != v]
                 res.metrics["differs"] = ", ".join(changed)
+            elif _key(res) in kept:
+                res = kept_result(res, kept[_key(res)])
             cases.append(res)
         out[name] = cases
     return out, front_ds
@@ -699,10 +775,11 @@ def reserve_section(cases: list[CaseResult]) -> list[str]:
         if not c.ok:
             rows.append(head + [c.status, "", "", "", "", paper_text, ""])
             continue
-        if c.analysis is not None:
-            classification = str(c.analysis.summary.get("classification"))
-        else:
+        classification = c.classification
+        if classification is None:
             classification = f"analysis failed ({(c.analysis_error or '')[:60]})"
+        elif c.kept:
+            classification += f" ({KEPT})"
         measured = state(c.get("relative"))
         p_mid = c.get("p_mid")
         transmission = c.get("transmission")
@@ -740,6 +817,12 @@ def reserve_section(cases: list[CaseResult]) -> list[str]:
 def front_section(front: list[CaseResult], ds: Any, out_dir: Path) -> list[str]:
     """Maps, drained relation, front velocity and Δφ of the 10 s dpp run (its figures too)."""
     case = next((c for c in front if c.id == FRONT_CASE), None)
+    if case is not None and case.kept:
+        return [
+            f"The front run `{FRONT_CASE}`: its result file is not here (its numbers in the "
+            f"tables are its kept entry in `{KEPT_JSON}`); the maps, the drained relation and "
+            "the front's numbers need the file: rerun the reserve sweep."
+        ]
     if case is None or not case.ok or ds is None:
         status = case.status if case is not None else NOT_RUN
         return [f"The front run `{FRONT_CASE}`: **{status}** (no maps)."]
@@ -957,6 +1040,22 @@ def compaction_figure(cases: list[CaseResult], path: Path) -> bool:
 _rel = report_tools.rel
 
 
+def kept_lines(groups: dict[str, list[CaseResult]]) -> list[str]:
+    """Which cases stand on their kept entry instead of a result file."""
+    kept = [_key(c) for cases in groups.values() for c in cases if c.kept]
+    if not kept:
+        return []
+    return [
+        "",
+        f"**Kept cases** ({len(kept)}; marked in the per-case table): their result files are "
+        f"not under this build's runs folder, so their numbers and curves are their entries "
+        f"in `{KEPT_JSON}` beside this report, written when the files were measured (the "
+        f"curves thinned to {KEPT_POINTS} samples). `liqsim sweep --resume` runs such a case "
+        f"again (its file is missing), and the new file then replaces the entry: "
+        f"{', '.join(kept)}.",
+    ]
+
+
 def per_case_section(groups: dict[str, list[CaseResult]]) -> list[str]:
     rows = []
     for name, cases in groups.items():
@@ -969,7 +1068,7 @@ def per_case_section(groups: dict[str, list[CaseResult]]) -> list[str]:
             rows.append(
                 [
                     name,
-                    c.id,
+                    f"{c.id} ({KEPT})" if c.kept else c.id,
                     fmt(c.get("phi0"), ".4f", empty=na),
                     fmt(c.get("settlement"), ".3g", 1e3, empty=na),
                     fmt(c.get("relative"), ".3g", 100, empty=na),
@@ -1065,7 +1164,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     for name in FIGURES:  # figures of results that are gone must not linger
         (out_dir / name).unlink(missing_ok=True)
-    groups, front_ds = collect(runs_dir)
+    groups, front_ds = collect(runs_dir, read_kept(out_dir / KEPT_JSON))
+    write_kept(groups, out_dir / KEPT_JSON)
     thr, stiff, kn1 = groups["threshold"], groups["stiffness"], groups["threshold_kn1"]
     has_thr = threshold_figure(thr, out_dir / FIGURES[0])
     has_comp = compaction_figure(thr, out_dir / FIGURES[1])
@@ -1085,6 +1185,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"{totals['wall'] / 3600:.2f} h of wall time in all ({totals['grain_steps']:.3g} "
         "grain-steps; per run in the cost table). A missing case reads "
         f'"{NOT_RUN}".',
+        *kept_lines(groups),
         "",
         *settings_lines(thr),
         "",

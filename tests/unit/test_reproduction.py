@@ -282,6 +282,48 @@ def test_report_measures_the_file_it_names(tmp_path):
     assert (tmp_path / "out" / "scene_a_threshold.png").is_file()
 
 
+def test_cases_whose_files_are_gone_keep_their_entries(tmp_path):
+    """Result files do not survive every checkout: the kept entries stand in for them."""
+    runs = tmp_path / "runs"
+    (runs / "scene_a_threshold").mkdir(parents=True)
+    event = sine_event(3.0, frequency=7.5930)
+    ds = make_dataset(Scenario(mode="hpp", rigid=True, t_end=3.0, schedule=(event,)))
+    target = runs / "scene_a_threshold" / "hpp_g100_s2.nc"
+    ds.to_netcdf(target)
+    (runs / "scene_a_reserve").mkdir()
+    make_dataset(Scenario()).to_netcdf(runs / "scene_a_reserve" / "dpp_g250_s1.nc")
+    out = tmp_path / "out"
+    first = repro.build_report(runs, out, "test").read_text()
+    entries = repro.read_kept(out / repro.KEPT_JSON)
+    assert set(entries) == {"threshold/hpp_g100_s2", "reserve/dpp_g250_s1"}
+    metrics, series, _ = repro.measure(target)
+    target.unlink()
+    (runs / "scene_a_reserve" / "dpp_g250_s1.nc").unlink()
+    text = repro.build_report(runs, out, "test").read_text()
+    assert "Results present: 2 of 113 cases" in text
+    assert "**Kept cases** (2;" in text
+    row = next(x for x in text.splitlines() if x.startswith("| threshold | hpp_g100_s2 (kept) |"))
+    assert f"| {metrics['transmission']:.3f} |" in row
+    assert f"| {100 * metrics['relative']:.3g} |" in row
+    # the threshold table and figure from the kept numbers and curve, as from the file
+    rel, tr = 100 * metrics["relative"], metrics["transmission"]
+    assert f"| 0.10 | {rel:.3g} (1 of 3) | {tr:.3f} (1 of 3) | rigid ✓ |" in text
+    assert (out / "scene_a_threshold.png").is_file()
+    assert (out / "scene_a_compaction.png").is_file()
+    # the reserve table keeps the classification; the maps need the file
+    reserve = next(x for x in first.splitlines() if x.startswith("| dpp_g250_s1 | dpp |"))
+    classification = reserve.split(" | ")[10]
+    assert f"| {classification} (kept) |" in text
+    assert "The front run `dpp_g250_s1`: its result file is not here" in text
+    assert not (out / "scene_a_front_maps.png").exists()
+    # a second rebuild without the files writes the same entries back
+    again = repro.read_kept(out / repro.KEPT_JSON)
+    assert again == entries
+    case = next(c for c in repro.collect(runs, again)[0]["threshold"] if c.id == "hpp_g100_s2")
+    assert case.kept and case.series["z"].size == series["z"].size
+    assert len(case.series["time"]) <= repro.KEPT_POINTS
+
+
 def test_the_command_runs_the_four_sweeps_with_resume_then_reports(tmp_path, monkeypatch):
     calls, built = [], []
 
