@@ -357,7 +357,7 @@ def test_the_ladder_names_every_preset_setting():
     sa = _script()
     expected, knobs_by_setting, sweep = sa.ladder_cases(sa.SWEEP)
     presets = sa.preset_knobs(sweep.base)
-    assert all(n == 3 for n in expected.values())
+    assert all(n == 5 for n in expected.values())
     for level, preset in presets.items():
         assert any(fid._same_knobs(k, preset) for k in knobs_by_setting.values()), level
 
