@@ -4,6 +4,10 @@
 # Reproduces: front velocity, Delta phi and settlement against seismic power Sp = e f over
 # 0.19-27 J m^-3 s^-1; summary.csv is the calibration input of the front model
 # (`front.calibration: ../runs/scene_b/summary.csv`, liqsim/front/calibration.py).
+# NOT VALID AT `fast` FROM ABOUT 8 Hz (2026-12-18): at softening 1e-2 this 1.44 m column's
+# shear resonance is near 15 Hz, and shaken gently at 13.19 Hz its top moves 3.4 times the wall
+# (docs/fidelity.md, "Softening lowers the layer's resonance"). The sweep was stopped after s1;
+# the cases need softening >= ~0.2 (~2.4 h a case here). The file is kept as it ran.
 # Every case runs at `fidelity: fast` (softening 1e-2; docs/fidelity.md, docs/speed_accuracy.md):
 # Cost: at the papers' stiffness a case costs ~5.4 h here, the sweep ~108 h; at `fast` a case is
 # ~4.5e10 grain-steps, ~20-40 min here (measured wall times in docs/reproduction/scene_b.md);
