@@ -65,6 +65,14 @@ KEY_METRICS = ("front_velocity", "passage_velocity", "delta_phi")
 # knobs a preset may not fix: an update interval in steps is a per-scene number (τ/dt moves
 # with κ0 and the softening), so a setting that fixes one is measured but not a preset
 NOT_PORTABLE = {"fluid.update_interval": "auto"}
+# the layer's shear resonance f0 = c_s sqrt(s) / (4 H) must stay this many times above the
+# shaking frequency for a preset: softening lowers it, and a layer shaken near it is shaken
+# harder inside than at the wall, which the front-passage metrics cannot see because the
+# ladder's layer liquefies either way (docs/fidelity.md, "Softening lowers the layer's
+# resonance"). c_s at the papers' stiffness, 850 m/s, is from scene A's rigid runs.
+SHEAR_SPEED = 850.0  # m/s at softening 1
+RESONANCE_MARGIN = 5.0  # f0 / f; the top then moves < ~5% more than the wall
+LADDER_LAYER = (0.28, 12.006)  # the ladder's layer height (m) and shaking frequency (Hz)
 _CASE = re.compile(r"^(?P<setting>.+)_s(?P<seed>\d+)$")
 
 
@@ -219,24 +227,34 @@ def qualifies_fast(s: Setting, tolerance: float) -> bool:
     return True
 
 
+def resonance_ratio(s: Setting) -> float:
+    """f0 / f on the ladder's layer: f0 = SHEAR_SPEED sqrt(softening) / (4 H)."""
+    height, frequency = LADDER_LAYER
+    softening = float(s.knobs.get("contact.softening", 1.0))
+    return SHEAR_SPEED * math.sqrt(softening) / (4.0 * height) / frequency
+
+
 def portable(s: Setting) -> bool:
-    """Whether a setting could be a preset: it leaves the `NOT_PORTABLE` knobs at their value."""
-    return all(s.knobs.get(k, v) == v for k, v in NOT_PORTABLE.items())
+    """Whether a setting could be a preset: it leaves the `NOT_PORTABLE` knobs at their value
+    and keeps the layer's resonance RESONANCE_MARGIN times above the shaking frequency."""
+    fixed = all(s.knobs.get(k, v) == v for k, v in NOT_PORTABLE.items())
+    return fixed and resonance_ratio(s) >= RESONANCE_MARGIN
 
 
 def verdict(settings: dict[str, Setting], tolerance: float) -> tuple[str | None, str | None]:
     """(fast, explore) from the data: the cheapest qualifying setting (the reference when
     none does), and the cheapest complete setting cheaper than it with the reference's
-    classification on every seed, both among the `portable` settings. (None, None) while the
-    reference is incomplete."""
+    classification on every seed; fast among the `portable` settings, explore among those
+    that fix no NOT_PORTABLE knob. (None, None) while the reference is incomplete."""
     ref = settings.get(REFERENCE)
     if ref is None or not ref.complete:
         return None, None
-    candidates = [s for s in settings.values() if s.name != REFERENCE and portable(s)]
-    ok = [s for s in candidates if qualifies_fast(s, tolerance)]
+    fixed = [s for s in settings.values() if s.name != REFERENCE
+             and all(s.knobs.get(k, v) == v for k, v in NOT_PORTABLE.items())]  # fmt: skip
+    ok = [s for s in fixed if portable(s) and qualifies_fast(s, tolerance)]
     fast = min(ok, key=lambda s: s.wall[0]) if ok else ref
-    cheaper = [
-        s for s in candidates
+    cheaper = [  # explore states its errors: the resonance margin does not bind it
+        s for s in fixed
         if s.complete and s.classification_agrees and s.wall[0] < fast.wall[0]
     ]  # fmt: skip
     explore = min(cheaper, key=lambda s: s.wall[0]) if cheaper else None
@@ -729,8 +747,13 @@ def reading(
         verdict = "qualifies for `fast`" if qualifies_fast(s, tolerance) else "does not qualify"
         if verdict != "does not qualify" and not portable(s):
             fixed = ", ".join(f"`{k}`" for k, v in NOT_PORTABLE.items() if s.knobs.get(k, v) != v)
-            verdict = (f"qualifies by its errors but is no preset (it fixes {fixed} in steps, "
-                       "a per-scene number)")  # fmt: skip
+            if fixed:
+                verdict = (f"qualifies by its errors but is no preset (it fixes {fixed} in "
+                           "steps, a per-scene number)")  # fmt: skip
+            else:
+                verdict = (f"qualifies by its errors but is no preset (the layer's resonance "
+                           f"is only {resonance_ratio(s):.1f} times the shaking frequency, "
+                           f"below {RESONANCE_MARGIN:g})")  # fmt: skip
         why = []
         if not s.complete:
             why.append(f"only {s.n} of {s.expected} seeds")

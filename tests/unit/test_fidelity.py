@@ -394,3 +394,22 @@ def test_the_script_keeps_the_rows_of_runs_whose_files_are_gone(tmp_path):
     settings = sa.aggregate(list(again.values()), {"reference": 3})
     assert settings["reference"].n == 2
     assert settings["reference"].stats["front_velocity"][0] == pytest.approx(1.05e-3)
+
+
+def test_a_setting_whose_layer_resonates_near_the_shaking_is_no_fast_preset():
+    """Softening lowers the layer's resonance as sqrt(s): on the ladder's 0.28 m layer at
+    12 Hz, 1e-2 keeps f0 ~6.3 f (a preset may be), 1e-3 only ~2 f (not fast, explore may)."""
+    sa = _script()
+    soft, softer = sa.Setting("soft"), sa.Setting("softer")
+    soft.knobs = {"contact.softening": 1e-2}
+    softer.knobs = {"contact.softening": 1e-3}
+    assert sa.resonance_ratio(soft) == pytest.approx(850 * 0.1 / (4 * 0.28) / 12.006)
+    assert sa.resonance_ratio(soft) > sa.RESONANCE_MARGIN > sa.resonance_ratio(softer)
+    assert sa.portable(soft) and not sa.portable(softer)
+    rows = [_row(f"reference_s{k}", 1.0e-3, 0.010, 1500.0) for k in (1, 2, 3)]
+    rows += [_row(f"soft_s{k}", 1.0e-3, 0.010, 100.0) for k in (1, 2, 3)]
+    rows += [_row(f"softer_s{k}", 1.0e-3, 0.010, 50.0) for k in (1, 2, 3)]
+    knobs = {"soft": soft.knobs, "softer": softer.knobs}
+    settings = sa.aggregate(rows, {"reference": 3, "soft": 3, "softer": 3}, knobs)
+    assert sa.qualifies_fast(settings["softer"], 0.1)  # by its errors alone it would
+    assert sa.verdict(settings, 0.1) == ("soft", "softer")
