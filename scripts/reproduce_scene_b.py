@@ -65,7 +65,8 @@ SUMMARY_KEYS = tuple(
     k for k in SUMMARY_FIELDS if k not in {"amplitude", "frequency", "deborah", "pga", "n_fronts"}
 ) + ("z0", "t_e_theory")  # the front's start height and its t_e: the front model's inputs
 # what a kept row needs beyond the analysis' fields to stand in for its file in every table
-# but the settlement budget's (which reads the record): the ratios, the start, the cost
+# and figure but the settling map (which reads the record): the ratios, the start, the cost,
+# the packing and the settlement budget
 EXTRA_KEYS = RATIO_KEYS + ("start_ratio", "grain_steps", "fidelity", "softening", "n_grains",
                            "packing_phi0", "budget_before", "budget_during", "budget_after",
                            "budget_rate_during")  # fmt: skip

@@ -234,11 +234,15 @@ def resonance_ratio(s: Setting) -> float:
     return SHEAR_SPEED * math.sqrt(softening) / (4.0 * height) / frequency
 
 
+def fixed_knobs(s: Setting) -> list[str]:
+    """The `NOT_PORTABLE` knobs the setting moves off their value (fixes in steps)."""
+    return [k for k, v in NOT_PORTABLE.items() if s.knobs.get(k, v) != v]
+
+
 def portable(s: Setting) -> bool:
     """Whether a setting could be a preset: it leaves the `NOT_PORTABLE` knobs at their value
     and keeps the layer's resonance RESONANCE_MARGIN times above the shaking frequency."""
-    fixed = all(s.knobs.get(k, v) == v for k, v in NOT_PORTABLE.items())
-    return fixed and resonance_ratio(s) >= RESONANCE_MARGIN
+    return not fixed_knobs(s) and resonance_ratio(s) >= RESONANCE_MARGIN
 
 
 def verdict(settings: dict[str, Setting], tolerance: float) -> tuple[str | None, str | None]:
@@ -249,8 +253,7 @@ def verdict(settings: dict[str, Setting], tolerance: float) -> tuple[str | None,
     ref = settings.get(REFERENCE)
     if ref is None or not ref.complete:
         return None, None
-    fixed = [s for s in settings.values() if s.name != REFERENCE
-             and all(s.knobs.get(k, v) == v for k, v in NOT_PORTABLE.items())]  # fmt: skip
+    fixed = [s for s in settings.values() if s.name != REFERENCE and not fixed_knobs(s)]
     ok = [s for s in fixed if portable(s) and qualifies_fast(s, tolerance)]
     fast = min(ok, key=lambda s: s.wall[0]) if ok else ref
     cheaper = [  # explore states its errors: the resonance margin does not bind it
@@ -746,7 +749,7 @@ def reading(
         real = [f"{METRICS[k]} {_pct(e['mean'])}" for k, e in s.errors.items() if e["real"]]
         verdict = "qualifies for `fast`" if qualifies_fast(s, tolerance) else "does not qualify"
         if verdict != "does not qualify" and not portable(s):
-            fixed = ", ".join(f"`{k}`" for k, v in NOT_PORTABLE.items() if s.knobs.get(k, v) != v)
+            fixed = ", ".join(f"`{k}`" for k in fixed_knobs(s))
             if fixed:
                 verdict = (f"qualifies by its errors but is no preset (it fixes {fixed} in "
                            "steps, a per-scene number)")  # fmt: skip
