@@ -334,6 +334,8 @@ def validate(
         ("alpha (Kozeny-Carman)", d.alpha, ""),
         ("u_terminal", d.u_terminal, "m/s"),
         ("Deborah number", d.deborah, ""),
+        ("shear resonance f0 (estimate)", d.shear_resonance, "Hz"),
+        ("f0 / highest shaking frequency", d.resonance_ratio, ""),
         ("pressure diffusivity D", d.diffusivity, "m^2/s"),
         ("explicit pressure dt limit", d.explicit_dt_limit, "s"),
         ("simulated time", d.simulated_time, "s"),

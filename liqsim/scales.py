@@ -2,7 +2,8 @@
 
 Collision time t_col and the closed-form binary collision (γ for a restitution), grain
 sizes and masses, κ0 <-> α (Kozeny-Carman), the terminal velocity u_szC, the drag
-relaxation time τ, the pressure diffusivity, the Deborah number, gravity. This module
+relaxation time τ, the pressure diffusivity, the Deborah number, the layer's shear
+resonance, gravity. This module
 imports nothing of liqsim: config, model, grains, front and analysis all use it.
 
 Closed-form collision of the linear spring-dashpot law (docs/physics.md §2): overlap δ obeys
@@ -184,3 +185,50 @@ def deborah_number(
 ) -> float:
     """De = h w β η φ0 / (T κ0) with T = 1/f (docs/physics.md §4)."""
     return height * front_width * compressibility * viscosity * phi0 * frequency / kappa0
+
+
+# --- the layer's shear resonance --------------------------------------------------------------
+
+# G = SHEAR_MODULUS_FACTOR · k_n / d̄: the packed monolayer's shear modulus (stress on the cell,
+# one mean diameter d̄ thick) per contact stiffness. Inferred from scene A's rigid runs
+# (Γ = 0.10, 7.59 Hz; the top quarter moved 1.01 times the wall at softening 1e-2 and
+# 1.12-1.14 at 1e-3): a shear beam's top moves 1/cos(π f/(2 f0)) times its base, which gives
+# c_s ≈ 850 m/s at k_n = 1e8 N/m, d̄ = 1 cm, ρ_s = 2640 kg/m³, φ0 = 0.434; confirmed on scene B's
+# 1.44 m column (docs/fidelity.md, "Softening lowers the layer's resonance")
+SHEAR_MODULUS_FACTOR = 0.108
+# f0 / f at or above which a layer counts as shaken without resonance: a shear beam's top
+# then moves at most 1/cos(π/10) = 1.05 times its base
+RESONANCE_MARGIN = 5.0
+
+
+def shear_wave_speed(kn: float, mean_diameter: float, grain_density: float, phi0: float) -> float:
+    """c_s = sqrt(G / ρ_b), G = SHEAR_MODULUS_FACTOR k_n / d̄, ρ_b = (1 − φ0) ρ_s (m/s)."""
+    return math.sqrt(SHEAR_MODULUS_FACTOR * kn / (mean_diameter * grain_density * (1.0 - phi0)))
+
+
+def shear_resonance(
+    kn: float, mean_diameter: float, grain_density: float, phi0: float, height: float
+) -> float:
+    """f0 = c_s / (4 H): the fundamental shear mode of a layer fixed at its base, free on top."""
+    return shear_wave_speed(kn, mean_diameter, grain_density, phi0) / (4.0 * height)
+
+
+def top_amplification(frequency: float, f0: float) -> float:
+    """1/cos(π f/(2 f0)): how much more a lossless shear beam's top moves than its base.
+
+    Infinite at and above resonance (f ≥ f0), where the estimate no longer holds. Damping
+    makes the real layer's amplification smaller (scene B at 13.19 Hz, f/f0 ≈ 0.88: 3.4
+    measured against 5.3 estimated), so this is an upper estimate.
+    """
+    if frequency >= f0:
+        return math.inf
+    return 1.0 / math.cos(0.5 * math.pi * frequency / f0)
+
+
+def resonance_softening(
+    kn: float, mean_diameter: float, grain_density: float, phi0: float, height: float,
+    frequency: float, margin: float = RESONANCE_MARGIN,
+) -> float:  # fmt: skip
+    """The softening s at which f0 = margin · f (f0 ∝ sqrt(s)); above 1 if not reachable."""
+    f0 = shear_resonance(kn, mean_diameter, grain_density, phi0, height)
+    return (margin * frequency / f0) ** 2

@@ -194,10 +194,32 @@ def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> li
                 case.status = "ok"
             except (LiqsimError, KeyError, ValueError, OSError) as exc:
                 case.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
+        want = float(spec.contact.softening) if spec is not None else math.nan
+        if case.ok and _other_softening(case.softening, want):
+            case.status = stale(case.softening, want)
+            case.analysis = None
         if not case.ok and c.id in kept:
-            case = kept_case(case, kept[c.id])
+            row_softening = kept[c.id].get("softening")
+            if not _other_softening(row_softening, want):
+                case = kept_case(case, kept[c.id])
+            elif case.status == NOT_RUN:
+                case.status = stale(row_softening, want, "kept row")
         out.append(case)
     return out
+
+
+def _other_softening(made: Any, want: float) -> bool:
+    """Whether `made` is a known softening other than `want` (unknown counts as the same:
+    a file without a stored spec cannot be told stale)."""
+    known = isinstance(made, float) and math.isfinite(made) and math.isfinite(want)
+    return known and not math.isclose(made, want, rel_tol=1e-9)
+
+
+def stale(made: Any, want: float, what: str = "result file") -> str:
+    """The status of a case whose file or kept row was made at another softening than the
+    case now resolves to (the `fast` preset's resonance guard, docs/fidelity.md)."""
+    shown = f"{made:g}" if isinstance(made, float) else "unknown"
+    return f"stale ({what} at softening {shown}; the case now runs at {want:g})"
 
 
 fmt = report_tools.fmt

@@ -44,6 +44,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from liqsim.scales import RESONANCE_MARGIN
+
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 SWEEP = ROOT / "configs" / "sweep_speed_accuracy.yaml"
@@ -65,14 +67,12 @@ KEY_METRICS = ("front_velocity", "passage_velocity", "delta_phi")
 # knobs a preset may not fix: an update interval in steps is a per-scene number (τ/dt moves
 # with κ0 and the softening), so a setting that fixes one is measured but not a preset
 NOT_PORTABLE = {"fluid.update_interval": "auto"}
-# the layer's shear resonance f0 = c_s sqrt(s) / (4 H) must stay this many times above the
-# shaking frequency for a preset: softening lowers it, and a layer shaken near it is shaken
-# harder inside than at the wall, which the front-passage metrics cannot see because the
-# ladder's layer liquefies either way (docs/fidelity.md, "Softening lowers the layer's
-# resonance"). c_s at the papers' stiffness, 850 m/s, is from scene A's rigid runs.
-SHEAR_SPEED = 850.0  # m/s at softening 1
-RESONANCE_MARGIN = 5.0  # f0 / f; the top then moves < ~5% more than the wall
-LADDER_LAYER = (0.28, 12.006)  # the ladder's layer height (m) and shaking frequency (Hz)
+# a preset must keep the layer's shear resonance f0 (liqsim.config.derived.resonance_ratio:
+# c_s ∝ sqrt(softening), f0 = c_s/(4H) of the case's own spec) RESONANCE_MARGIN times above the
+# shaking frequency: softening lowers it, and a layer shaken near it is shaken harder inside
+# than at the wall, which the front-passage metrics cannot see because the ladder's layer
+# liquefies either way (docs/fidelity.md, "Softening lowers the layer's resonance"); the
+# margin is liqsim.scales.RESONANCE_MARGIN, the one `fidelity: fast` itself keeps
 _CASE = re.compile(r"^(?P<setting>.+)_s(?P<seed>\d+)$")
 
 
@@ -123,6 +123,7 @@ class Setting:
     errors: dict[str, dict[str, Any]] = field(default_factory=dict)
     speedup: float = math.nan
     classification_agrees: bool | None = None
+    resonance: float = math.nan  # f0 / f of the setting's spec (NaN: unknown)
 
     @property
     def n(self) -> int:
@@ -145,6 +146,7 @@ def aggregate(
     rows: list[dict[str, Any]],
     expected: dict[str, int] | None = None,
     knobs: dict[str, dict[str, Any]] | None = None,
+    ratios: dict[str, float] | None = None,
 ) -> dict[str, Setting]:
     """Group the runs by setting and compare each setting with the reference.
 
@@ -157,6 +159,8 @@ def aggregate(
         incomplete and is not eligible as a preset); settings with no runs still appear.
     knobs : dict, optional
         Setting -> its resolved fidelity knobs.
+    ratios : dict, optional
+        Setting -> f0 / f of its spec (`resonance_ratio`); NaN (not a preset) where absent.
 
     Returns
     -------
@@ -171,6 +175,7 @@ def aggregate(
         s.runs[seed if seed is not None else len(s.runs) + 1] = run_metrics(row)
     for name, s in settings.items():
         s.knobs = dict((knobs or {}).get(name, {}))
+        s.resonance = float((ratios or {}).get(name, math.nan))
         for key in (*METRICS, "wall_seconds"):
             s.stats[key] = seed_stats([r[key] for r in s.runs.values()])
     compare(settings)
@@ -228,10 +233,8 @@ def qualifies_fast(s: Setting, tolerance: float) -> bool:
 
 
 def resonance_ratio(s: Setting) -> float:
-    """f0 / f on the ladder's layer: f0 = SHEAR_SPEED sqrt(softening) / (4 H)."""
-    height, frequency = LADDER_LAYER
-    softening = float(s.knobs.get("contact.softening", 1.0))
-    return SHEAR_SPEED * math.sqrt(softening) / (4.0 * height) / frequency
+    """f0 / f of the setting's layer and shaking (NaN when its spec is not known)."""
+    return s.resonance
 
 
 def fixed_knobs(s: Setting) -> list[str]:
@@ -267,20 +270,26 @@ def verdict(settings: dict[str, Setting], tolerance: float) -> tuple[str | None,
 # --- the sweep's cases and results -------------------------------------------------------------
 
 
-def ladder_cases(sweep_path: Path) -> tuple[dict[str, int], dict[str, dict[str, Any]], Any]:
-    """Cases per setting, each setting's resolved knobs, and the loaded sweep."""
+def ladder_cases(
+    sweep_path: Path,
+) -> tuple[dict[str, int], dict[str, dict[str, Any]], dict[str, float], Any]:
+    """Cases per setting, each setting's resolved knobs and f0 / f, and the loaded sweep."""
+    from liqsim.config.derived import resonance_ratio as spec_resonance_ratio
     from liqsim.config.fidelity import resolution
     from liqsim.sweep.spec import load_sweep
 
     sweep = load_sweep(sweep_path)
     expected: dict[str, int] = {}
     knobs: dict[str, dict[str, Any]] = {}
+    ratios: dict[str, float] = {}
     for case in sweep.cases:
         name, _ = setting_of(case.id)
         expected[name] = expected.get(name, 0) + 1
         if case.spec is not None and name not in knobs:
             knobs[name] = dict(resolution(case.spec).knobs)
-    return expected, knobs, sweep
+            ratio = spec_resonance_ratio(case.spec)
+            ratios[name] = math.nan if ratio is None else ratio
+    return expected, knobs, ratios, sweep
 
 
 def preset_knobs(base: Path) -> dict[str, dict[str, Any]]:
@@ -800,7 +809,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from liqsim.config.fidelity import FAST_TOLERANCE, MEASURED_ERRORS_FILE, _same_knobs
 
-    expected, knobs, sweep = ladder_cases(args.sweep)
+    expected, knobs, ratios, sweep = ladder_cases(args.sweep)
     if not args.report_only:
         cmd = [sys.executable, "-m", "liqsim", "sweep", str(args.sweep), "--resume"]
         if args.workers:
@@ -812,7 +821,7 @@ def main(argv: list[str] | None = None) -> int:
     results = args.runs_dir / sweep.out_dir.name if args.runs_dir else sweep.out_dir
     rows, missing = read_rows(results, [c.id for c in sweep.cases], read_kept(args.docs / RUNS_CSV))
     kept = [str(r["id"]) for r in rows if r.get(KEPT)]
-    settings = aggregate(rows, expected, knobs)
+    settings = aggregate(rows, expected, knobs, ratios)
     presets = preset_knobs(sweep.base)
     tolerance = FAST_TOLERANCE
     verdicts = verdict(settings, tolerance)

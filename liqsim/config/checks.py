@@ -20,13 +20,21 @@ from liqsim.config.derived import (
     derive,
     estimated_grains,
     grain_sizes,
+    highest_frequency,
     kappa0_alpha,
     sphere_mass,
     time_step,
 )
 from liqsim.config.schema import RunSpec
 from liqsim.errors import LiqsimError
-from liqsim.scales import DRAG_DT_LIMIT, diameter_moment, diameter_range, drag_relaxation_time
+from liqsim.scales import (
+    DRAG_DT_LIMIT,
+    RESONANCE_MARGIN,
+    diameter_moment,
+    diameter_range,
+    drag_relaxation_time,
+    top_amplification,
+)
 
 # dt_factor above which contacts are resolved by fewer than ~15 steps (docs/verification.md)
 SAFE_DT_FACTOR = 0.2
@@ -70,6 +78,7 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
             f"fluid.scheme = explicit is unstable at dt = {d.dt:.3g} s > Δx²/(4D) = "
             f"{d.explicit_dt_limit:.3g} s; the run refuses unless `fluid.allow_unstable`."
         )
+    out.extend(resonance_warnings(spec, d))
     window = 0.1  # m, the analysis' default depth window (AnalysisOptions.depth_window)
     uses_front = any(getattr(getattr(ev, "until", None), "front_height", None)
                      for ev in spec.shaking)  # fmt: skip
@@ -79,6 +88,41 @@ def warnings_for(spec: RunSpec, d: Derived) -> list[str]:
             f"{window} m depth window: an `until: front_height` event may never stop early."
         )
     return out
+
+
+def resonance_warnings(spec: RunSpec, d: Derived) -> list[str]:
+    """A warning when softened contacts bring the layer's shear resonance near the shaking.
+
+    c_s ∝ sqrt(k_n), so at softening s the fundamental f0 = c_s/(4H) is sqrt(s) times the
+    papers'; below `RESONANCE_MARGIN` × f the layer shakes harder inside than at the wall
+    (docs/fidelity.md). At the papers' stiffness a resonance is the layer's own physics, not
+    a fidelity artefact, and is not warned about.
+    """
+    f = highest_frequency(spec)
+    softening = spec.contact.softening
+    if f is None or d.resonance_ratio is None or softening >= 1.0:
+        return []
+    if d.resonance_ratio >= RESONANCE_MARGIN:
+        return []
+    needed = softening * (RESONANCE_MARGIN / d.resonance_ratio) ** 2
+    amp = top_amplification(f, d.shear_resonance)
+    shaken = (
+        f"the top moves up to {amp:.2f} times the wall (shear-beam estimate)"
+        if math.isfinite(amp)
+        else "the layer is shaken at or above its resonance"
+    )
+    fix = (
+        f"raise `contact.softening` to >= {needed:.2g}"
+        if needed < 1.0
+        else "only the papers' stiffness (`contact.softening: 1`) avoids it"
+    )
+    return [
+        f"contact.softening = {softening:g} puts the layer's shear resonance at f0 = "
+        f"{d.shear_resonance:.3g} Hz (H = {spec.layer.height:g} m), only "
+        f"{d.resonance_ratio:.2g} times the shaking frequency {f:g} Hz (safe: >= "
+        f"{RESONANCE_MARGIN:g}): {shaken}, so the layer does not feel the wall's Γ; "
+        f"{fix} (docs/fidelity.md)."
+    ]
 
 
 # --- cost and memory refusal (`liqsim run` without --force) ------------------------------
@@ -215,6 +259,9 @@ DERIVED_KEYS = {
     "deborah": "`fluid.compressibility`, `fluid.viscosity`, `fluid.permeability`, "
     "`layer.height`, `shaking` frequency",
     "restitution": "`contact.damping`, `contact.restitution`, `contact.kn`",
+    "shear_resonance": "`contact.kn`, `contact.softening`, `layer.height`, `grains.diameter`, "
+    "`grains.density`",
+    "resonance_ratio": "`contact.kn`, `contact.softening`, `layer.height`, `shaking` frequency",
 }
 # derived quantities that may legitimately be infinite (an over-damped contact never ends)
 MAY_BE_INFINITE = ("contact_duration",)

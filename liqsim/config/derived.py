@@ -23,6 +23,7 @@ from liqsim.scales import (
     drag_relaxation_time,
     permeability_from_alpha,
     pressure_diffusivity,
+    shear_resonance,
     sphere_mass,
 )
 from liqsim.scales import terminal_velocity as terminal_velocity_of
@@ -126,6 +127,27 @@ def first_frequency(spec: RunSpec) -> float | None:
     return None
 
 
+def highest_frequency(spec: RunSpec) -> float | None:
+    """The highest frequency of the spec's harmonic shaking events (None without any)."""
+    fs = [ev.frequency for ev in spec.shaking
+          if isinstance(ev, ShakeEvent) and ev.waveform != "record"]  # fmt: skip
+    return max(fs) if fs else None
+
+
+def layer_resonance(spec: RunSpec, phi0: float = NOMINAL_PHI0) -> float:
+    """f0 = c_s/(4H) of `layer.height` at the softened k_n (liqsim.scales.shear_resonance)."""
+    kn, _ = contact_stiffness(spec)
+    return shear_resonance(
+        kn, spec.grains.diameter.mean, spec.grains.density, phi0, spec.layer.height
+    )
+
+
+def resonance_ratio(spec: RunSpec, phi0: float = NOMINAL_PHI0) -> float | None:
+    """f0 / f for the highest harmonic shaking frequency f (None without harmonic shaking)."""
+    f = highest_frequency(spec)
+    return None if f is None else layer_resonance(spec, phi0) / f
+
+
 def deborah(spec: RunSpec, kappa0: float, phi0: float, height: float) -> float | None:
     """De = h w β η φ0 / (T κ0), w = 20 mean diameters, T of the first shaking event."""
     f = first_frequency(spec)
@@ -196,6 +218,8 @@ class Derived:
     alpha: float
     u_terminal: float
     deborah: float | None
+    shear_resonance: float
+    resonance_ratio: float | None
     diffusivity: float
     explicit_dt_limit: float
     simulated_time: float
@@ -254,6 +278,8 @@ def derive(
         alpha=alpha,
         u_terminal=terminal_velocity(spec, kappa0, phi0),
         deborah=deborah(spec, kappa0, phi0, spec.layer.height),
+        shear_resonance=layer_resonance(spec, phi0),
+        resonance_ratio=resonance_ratio(spec, phi0),
         diffusivity=diffusivity,
         # forward Euler on the 2D grid: Δx²/(4D) (the 1D bound 0.5 Δx²/D halves in 2D)
         explicit_dt_limit=0.25 * dx * dx / diffusivity,

@@ -11,10 +11,14 @@ classification on every seed; `explore` is cheaper still, with its errors stated
 scripts/speed_accuracy.py checks `fast` against the ladder and writes the measured errors
 of every preset into `MEASURED_ERRORS_FILE`, which `liqsim validate` prints.
 
-Guard (dpp, where the grains feel the drag): a preset never softens so far that the time
+Guards. (1) dpp, where the grains feel the drag: a preset never softens so far that the time
 step exceeds `MAX_DT_PER_TAU` of the drag relaxation time τ
 (liqsim.scales.drag_relaxation_time, with the spec's κ0 at the nominal φ0); it then uses the
-softest softening that keeps dt ≤ τ/2 and says so.
+softest softening that keeps dt ≤ τ/2 and says so. (2) `fast` only: it never softens so far
+that the layer's shear resonance f0 ∝ sqrt(softening)/H comes within
+`liqsim.scales.RESONANCE_MARGIN` times the highest shaking frequency (a tall layer or a high
+frequency; docs/fidelity.md); it then uses the softest softening that keeps f0 ≥ 5 f.
+`explore` is not held to (2): `liqsim validate` warns instead.
 The packing is not changed by a preset: it pins `layer.preparation.softening` /
 `.dt_factor` (where the spec leaves them out) to the values the spec had without it.
 """
@@ -69,7 +73,7 @@ class Resolution:
     overridden : dict
         Knobs the preset would set but the spec gives, with the preset's value.
     guard : str or None
-        Why the preset's softening was stiffened (dt ≤ τ/2), else None.
+        Why the preset's softening was stiffened (dt ≤ τ/2, f0 ≥ 5 f), else None.
     """
 
     level: str
@@ -121,8 +125,11 @@ def _round_up(x: float, digits: int = 2) -> float:
     return math.ceil(x / scale - 1e-9) * scale
 
 
-def guarded_softening(spec: RunSpec, softening: float) -> tuple[float, str | None]:
-    """The preset's `softening`, or the softest one that keeps dt ≤ τ/2, and why.
+def guarded_softening(
+    spec: RunSpec, softening: float, resonance: bool = False
+) -> tuple[float, str | None]:
+    """The preset's `softening`, or the softest one that keeps dt ≤ τ/2 (and, with
+    `resonance`, f0 ≥ RESONANCE_MARGIN · f), and why.
 
     Parameters
     ----------
@@ -130,12 +137,48 @@ def guarded_softening(spec: RunSpec, softening: float) -> tuple[float, str | Non
         The spec with the preset's other knobs applied (its `time.dt_factor` counts).
     softening : float
         The preset's softening.
+    resonance : bool
+        Also keep the layer's shear resonance `RESONANCE_MARGIN` times above the highest
+        shaking frequency (the `fast` preset).
 
     Returns
     -------
     (float, str or None)
         The softening to use and a note when it differs from the preset's.
     """
+    s, note = _tau_guard(spec, softening)
+    if not resonance:
+        return s, note
+    s_res, note_res = _resonance_guard(spec, s)
+    if note_res is None:
+        return s, note
+    return s_res, note_res if note is None else f"{note}; then {note_res}"
+
+
+def _resonance_guard(spec: RunSpec, softening: float) -> tuple[float, str | None]:
+    """`softening`, or the softest one (two digits, rounded up) keeping f0 ≥ margin · f."""
+    from liqsim.config.derived import highest_frequency, layer_resonance
+    from liqsim.scales import RESONANCE_MARGIN
+
+    f = highest_frequency(spec)
+    if f is None:
+        return softening, None
+    contact = spec.contact.model_copy(update={"softening": softening})
+    f0 = layer_resonance(spec.model_copy(update={"contact": contact}))
+    if f0 >= RESONANCE_MARGIN * f:
+        return softening, None
+    s = min(1.0, _round_up(softening * (RESONANCE_MARGIN * f / f0) ** 2))
+    return s, (
+        f"the preset's contact.softening {softening:g} would put the layer's shear resonance "
+        f"at f0 = {f0:.3g} Hz, {f0 / f:.2g} times the shaking frequency {f:g} Hz (H = "
+        f"{spec.layer.height:g} m; needs >= {RESONANCE_MARGIN:g}): softening {s:g} is used "
+        f"(f0 = {f0 * math.sqrt(s / softening):.3g} Hz)"
+    )
+
+
+def _tau_guard(spec: RunSpec, softening: float) -> tuple[float, str | None]:
+    """The preset's `softening`, or the softest one that keeps dt ≤ τ/2, and why
+    (the arguments and result of `guarded_softening`)."""
     if spec.fluid.mode != "dpp" or spec.time.dt is not None:
         # no drag without the pressure solve; an explicit step does not grow with softening
         return softening, None
@@ -187,7 +230,9 @@ def apply_preset(spec: RunSpec) -> Resolution:
         elif knob != "contact.softening":
             _set(spec, knob, value)
     if "contact.softening" in preset and not explicit["contact.softening"]:
-        s, res.guard = guarded_softening(spec, preset["contact.softening"])
+        s, res.guard = guarded_softening(
+            spec, preset["contact.softening"], resonance=(level == "fast")
+        )
         _set(spec, "contact.softening", s)
     prep = spec.layer.preparation
     pins = (("softening", "contact.softening"), ("dt_factor", "time.dt_factor"))

@@ -173,6 +173,62 @@ def test_no_guard_where_the_preset_is_safe_or_the_softening_is_given():
     assert build_spec(data).contact.softening == 1e-2
 
 
+# a scene-B-like column: 1.44 m tall; at softening 1e-2 its shear resonance is ~15 Hz
+TALL = {**BASE, "layer": {"width": 0.4, "height": 1.44}, "fidelity": "fast"}
+
+
+def _shaken_at(data: dict, frequency: float) -> dict:
+    return {**data, "shaking": [{**BASE["shaking"][0], "frequency": frequency}]}
+
+
+@pytest.mark.parametrize("mode", ["dpp", "hpp"])
+def test_fast_keeps_the_layers_resonance_five_times_above_the_shaking(mode):
+    """f0 = c_s/(4H) ∝ sqrt(softening): on a 1.44 m column at 13.19 Hz `fast` must stiffen to
+    s ≥ (5 f / f0(1))² ≈ 0.2; at 2.41 Hz its 1e-2 keeps f0 ≈ 6 f and stays."""
+    from liqsim.config.derived import layer_resonance, resonance_ratio
+    from liqsim.scales import RESONANCE_MARGIN
+
+    data = {**TALL, "fluid": {**BASE["fluid"], "mode": mode}}
+    spec = build_spec(_shaken_at(data, 13.19))
+    f0_paper = layer_resonance(build_spec({**_shaken_at(data, 13.19), "fidelity": "paper"}))
+    assert f0_paper == pytest.approx(850.0 / (4 * 1.44), rel=0.01)
+    s_min = (RESONANCE_MARGIN * 13.19 / f0_paper) ** 2
+    assert s_min == pytest.approx(0.2, rel=0.01)
+    s = spec.contact.softening
+    assert s_min <= s <= 1.01 * s_min
+    assert resonance_ratio(spec) >= RESONANCE_MARGIN
+    guard = fid.resolution(spec).guard
+    assert guard and "shear resonance" in guard and f"softening {s:g} is used" in guard
+    low = build_spec(_shaken_at(data, 2.41))
+    assert low.contact.softening == fid.PRESETS["fast"]["contact.softening"]
+    assert fid.resolution(low).guard is None and resonance_ratio(low) >= RESONANCE_MARGIN
+    # `explore` is not held to it (validate warns instead); a given softening is kept
+    assert (
+        build_spec({**_shaken_at(data, 13.19), "fidelity": "explore"}).contact.softening
+        == (fid.PRESETS["explore"]["contact.softening"])
+    )
+    given = {**_shaken_at(data, 13.19), "contact": {"softening": 1e-2}}
+    assert build_spec(given).contact.softening == 1e-2
+
+
+def test_validate_warns_when_softening_brings_the_resonance_near_the_shaking(tmp_path):
+    given = {**_shaken_at(TALL, 13.19), "fidelity": "paper", "contact": {"softening": 1e-2}}
+    out = runner.invoke(app, ["validate", str(write(tmp_path, given))])
+    assert out.exit_code == 0, out.output
+    assert "warning: contact.softening = 0.01 puts the layer's shear resonance at f0 = 14.8 Hz" in (
+        out.output
+    )
+    assert "raise `contact.softening` to >= 0.2" in out.output
+    # at the papers' stiffness a resonance is the layer's own physics: no warning
+    paper = {**given, "contact": {"softening": 1.0}, "layer": {"width": 0.4, "height": 30.0}}
+    out = runner.invoke(app, ["validate", str(write(tmp_path, paper, "paper.yaml"))])
+    assert "warning: contact.softening" not in out.output
+    # `fast` resolved the spec to a safe softening: no warning either
+    out = runner.invoke(app, ["validate", str(write(tmp_path, _shaken_at(TALL, 13.19), "f.yaml"))])
+    assert out.exit_code == 0 and "guard: the preset's contact.softening 0.01" in out.output
+    assert "warning: contact.softening" not in out.output
+
+
 # --- validate ------------------------------------------------------------------------------
 
 
@@ -303,7 +359,8 @@ def test_the_script_aggregates_a_synthetic_summary(tmp_path):
     with summary.open(newline="") as f:
         read = list(csv.DictReader(f))
     expected = {"reference": 3, "soft": 3, "softer": 3, "wrong": 3, "short": 3, "absent": 3}
-    settings = sa.aggregate(read, expected)
+    # every layer's resonance far above the shaking (unknown would make none a preset)
+    settings = sa.aggregate(read, expected, ratios={k: 10.0 for k in expected})
     ref = settings["reference"]
     mean, std, n = ref.stats["front_velocity"]
     assert (mean, n) == (pytest.approx(1.0e-3), 3) and std == pytest.approx(1.0e-4)
@@ -355,9 +412,11 @@ def test_the_script_has_no_verdict_without_a_complete_reference():
 def test_the_ladder_names_every_preset_setting():
     """The presets' knobs on the ladder's base are ladder settings (so they get measured)."""
     sa = _script()
-    expected, knobs_by_setting, sweep = sa.ladder_cases(sa.SWEEP)
+    expected, knobs_by_setting, ratios, sweep = sa.ladder_cases(sa.SWEEP)
     presets = sa.preset_knobs(sweep.base)
     assert all(n == 5 for n in expected.values())
+    # each setting's f0 / f comes from its own spec: sqrt(softening) on the same layer
+    assert ratios["kn1e-2"] == pytest.approx(ratios["reference"] * 0.1, rel=1e-9)
     for level, preset in presets.items():
         assert any(fid._same_knobs(k, preset) for k in knobs_by_setting.values()), level
 
@@ -399,17 +458,31 @@ def test_the_script_keeps_the_rows_of_runs_whose_files_are_gone(tmp_path):
 def test_a_setting_whose_layer_resonates_near_the_shaking_is_no_fast_preset():
     """Softening lowers the layer's resonance as sqrt(s): on the ladder's 0.28 m layer at
     12 Hz, 1e-2 keeps f0 ~6.3 f (a preset may be), 1e-3 only ~2 f (not fast, explore may)."""
+    from liqsim.config import build_spec
+    from liqsim.config.derived import resonance_ratio
+    from liqsim.config.loading import read_yaml
+    from liqsim.scales import shear_wave_speed
+
     sa = _script()
+    base = read_yaml(ROOT / "configs" / "scene_a_ladder.yaml")
+    ratio = {}
+    for s in (1e-2, 1e-3):
+        data = {**base, "contact": {**base.get("contact", {}), "softening": s}}
+        ratio[s] = resonance_ratio(build_spec(data))
+    # f0 = c_s sqrt(s) / (4 H), c_s = 850 m/s at the papers' stiffness (scene A's rigid runs)
+    assert shear_wave_speed(1e8, 0.01, 2640.0, 0.434) == pytest.approx(850.0, rel=0.01)
+    assert ratio[1e-2] == pytest.approx(850 * 0.1 / (4 * 0.28) / 12.006, rel=0.01)
     soft, softer = sa.Setting("soft"), sa.Setting("softer")
     soft.knobs = {"contact.softening": 1e-2}
     softer.knobs = {"contact.softening": 1e-3}
-    assert sa.resonance_ratio(soft) == pytest.approx(850 * 0.1 / (4 * 0.28) / 12.006)
+    soft.resonance, softer.resonance = ratio[1e-2], ratio[1e-3]
     assert sa.resonance_ratio(soft) > sa.RESONANCE_MARGIN > sa.resonance_ratio(softer)
     assert sa.portable(soft) and not sa.portable(softer)
     rows = [_row(f"reference_s{k}", 1.0e-3, 0.010, 1500.0) for k in (1, 2, 3)]
     rows += [_row(f"soft_s{k}", 1.0e-3, 0.010, 100.0) for k in (1, 2, 3)]
     rows += [_row(f"softer_s{k}", 1.0e-3, 0.010, 50.0) for k in (1, 2, 3)]
     knobs = {"soft": soft.knobs, "softer": softer.knobs}
-    settings = sa.aggregate(rows, {"reference": 3, "soft": 3, "softer": 3}, knobs)
+    ratios = {"soft": ratio[1e-2], "softer": ratio[1e-3]}
+    settings = sa.aggregate(rows, {"reference": 3, "soft": 3, "softer": 3}, knobs, ratios)
     assert sa.qualifies_fast(settings["softer"], 0.1)  # by its errors alone it would
     assert sa.verdict(settings, 0.1) == ("soft", "softer")

@@ -195,3 +195,41 @@ def test_a_case_whose_file_is_gone_keeps_its_committed_row(tmp_path):
     # a case never run stays "not run"; an unfinished row is not kept
     assert _rows(out / repro.SUMMARY_CSV)["s1"]["status"] == "not run"
     assert "s1" not in repro.read_kept(out / repro.SUMMARY_CSV)
+
+
+def test_a_kept_row_made_at_another_softening_is_stale_not_kept(tmp_path):
+    """`fast` now stiffens each case to keep the column's resonance 5x above its shaking:
+    a row from before (s3 at 1e-2, where s3 at 9.32 Hz now runs at 0.1) is not reused."""
+    runs, ds, out = _s3_run(tmp_path)
+    repro.build_report(tmp_path / "runs", out, "test")
+    path = out / repro.SUMMARY_CSV
+    rows = _rows(path)
+    want = next(c for c in repro.load_sweep(repro.REPO / repro.SWEEP).cases if c.id == "s3")
+    assert want.spec.contact.softening == pytest.approx(0.1)  # (5 x 9.32 / 147.6 Hz)^2 -> 0.1
+    rows["s3"]["softening"] = "0.01"
+    with path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows["s3"]))
+        w.writeheader()
+        w.writerows(rows.values())
+    (runs / "s3.nc").unlink()
+    cases = {c.id: c for c in repro.collect(tmp_path / "runs", repro.read_kept(path))}
+    assert not cases["s3"].ok and not cases["s3"].kept
+    assert cases["s3"].status == ("stale (kept row at softening 0.01; the case now runs at 0.1)")
+
+
+def test_the_sweeps_softening_comments_are_what_fast_resolves_to():
+    """configs/sweep_scene_b.yaml names each case's softening in a comment (cheapest first):
+    the comments must stay what the resonance guard gives, and the cases share one packing."""
+    import re
+
+    from liqsim.preparation import packing_key
+
+    path = repro.REPO / repro.SWEEP
+    said = dict(re.findall(r"^  (s\d+): .*# softening ([0-9.e-]+)$", path.read_text(), re.M))
+    cases = repro.load_sweep(path).cases
+    assert len(said) == len(cases) == 20
+    resolved = [c.spec.contact.softening for c in cases]
+    for c in cases:
+        assert c.spec.contact.softening == pytest.approx(float(said[c.id]), rel=1e-9), c.id
+    assert resolved == sorted(resolved)  # cheapest first
+    assert len({packing_key(c.spec) for c in cases}) == 1

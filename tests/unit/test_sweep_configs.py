@@ -105,7 +105,7 @@ def test_scene_b_cases_are_the_papers():
         "s19": (0.0215, 5.38), "s20": (0.0431, 4.49),
     }  # fmt: skip
     specs = _cases("sweep_scene_b.yaml")
-    assert list(specs) == list(table)
+    assert sorted(specs) == sorted(table)  # listed cheapest first, not in the paper's order
     for case_id, (amp_cm, freq) in table.items():
         (ev,) = specs[case_id].shaking
         assert ev.waveform == "one_minus_cos"
