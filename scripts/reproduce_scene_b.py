@@ -588,13 +588,14 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         *fill_lines(cases),
         "",
-        "**Not valid at `fast` from about 8 Hz (found 2026-12-18).** Softening lowers the "
-        "column's shear resonance as sqrt(s)/H: at `fast` (1e-2) this 1.44 m column "
-        "resonates near 15 Hz, and shaken gently at 13.19 Hz its top moves 3.4 times the "
-        "wall (at the papers' stiffness about 1.01 times); the beam estimate gives more than "
-        "1.5 times from about 8 Hz. The sweep at `fast` is stopped; scene B needs a "
-        "softening of about 0.2 or stiffer, ~2.4 h a case here (docs/fidelity.md, "
-        '"Softening lowers the layer\'s resonance").',
+        "**Each case at its own softening.** Softening lowers the column's shear resonance "
+        "as sqrt(s)/H: at the plain 1e-2 this 1.44 m column resonates near 15 Hz, and "
+        "shaken gently at 13.19 Hz its top moves 3.4 times the wall (at the papers' "
+        "stiffness about 1.01 times). `fidelity: fast` therefore stiffens itself per case "
+        "until the resonance is 5 times the shaking frequency (from 1e-2 at 2.41 Hz to 0.2 "
+        "at 13.19 Hz; docs/fidelity.md, \"Softening lowers the layer's resonance\"); a file "
+        "or kept row made at another softening than the case now resolves to is shown as "
+        "stale and not used.",
         "",
         "## Against the paper and the theory",
         "",
