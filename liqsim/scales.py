@@ -195,9 +195,8 @@ def deborah_number(
 # 1.12-1.14 at 1e-3): a shear beam's top moves 1/cos(π f/(2 f0)) times its base, which gives
 # c_s ≈ 850 m/s at k_n = 1e8 N/m, d̄ = 1 cm, ρ_s = 2640 kg/m³, φ0 = 0.434; checked on scene B's
 # 1.44 m column, where the real f0 is ~16% higher; a 0.3 m tall test column's (0.1 and 0.4 m
-# wide) is 33-55%
-# higher (tests/verification/test_layer_resonance.py): the estimate errs towards stiff
-# (docs/fidelity.md, "Softening lowers the layer's resonance")
+# wide) is 33-55% higher (tests/verification/test_layer_resonance.py): the estimate errs
+# towards stiff (docs/fidelity.md, "Softening lowers the layer's resonance")
 SHEAR_MODULUS_FACTOR = 0.108
 # f0 / f at or above which a layer counts as shaken without resonance: a shear beam's top
 # then moves at most 1/cos(π/10) = 1.05 times its base

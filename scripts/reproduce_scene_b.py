@@ -593,7 +593,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "shaken gently at 13.19 Hz its top moves 3.4 times the wall (at the papers' "
         "stiffness about 1.01 times). `fidelity: fast` therefore stiffens itself per case "
         "until the resonance is 5 times the shaking frequency (from 1e-2 at 2.41 Hz to 0.2 "
-        "at 13.19 Hz; docs/fidelity.md, \"Softening lowers the layer's resonance\"); a file "
+        'at 13.19 Hz; docs/fidelity.md, "Softening lowers the layer\'s resonance"); a file '
         "or kept row made at another softening than the case now resolves to is shown as "
         "stale and not used.",
         "",
