@@ -15,6 +15,7 @@ from typer.testing import CliRunner
 
 from liqsim.analysis.report import run_report
 from liqsim.cli import app
+from liqsim.config import build_spec
 from liqsim.config.fidelity import PRESETS
 from liqsim.output.contract import contract_problems
 
@@ -127,7 +128,10 @@ def test_the_result_records_the_preset_and_its_knobs(tiny_result, tmp_path):
         assert ds.attrs["fidelity"] == "fast"
         stored = yaml.safe_load(ds.attrs["config"])
         assert stored["fidelity"] == "fast"
-        soft = PRESETS["fast"]["contact.softening"]
+        # the tiny scene's soft contacts (k_n = 1e5 N/m) put its resonance near the shaking
+        # at the preset's 1e-2: the resonance guard stiffens it (f0 >= 5 f)
+        soft = build_spec({**tiny_spec_dict(), "fidelity": "fast"}).contact.softening
+        assert soft > PRESETS["fast"]["contact.softening"]
         assert stored["contact"]["softening"] == soft
         assert stored["layer"]["preparation"]["softening"] == 1.0
         assert ds.attrs["packing"] == paper.attrs["packing"]
