@@ -636,18 +636,22 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "case's settlement before t_i, during [t_i, t_f] and after t_f (to the end of the "
         "record):",
         "",
-        *table(
-            [
-                "case",
-                "before t_i",
-                "during",
-                "after t_f",
-                "Δφ/Δφ_bal",
-                "rate/u_szC",
-                "product",
-                "ratio",
-            ],
-            budget_rows(cases),
+        *(
+            table(
+                [
+                    "case",
+                    "before t_i",
+                    "during",
+                    "after t_f",
+                    "Δφ/Δφ_bal",
+                    "rate/u_szC",
+                    "product",
+                    "ratio",
+                ],
+                budget_rows(cases),
+            )
+            if budget_rows(cases)
+            else ["No case present has a fitted front yet."]
         ),  # fmt: skip
         "",
         *off_band_lines(cases),
