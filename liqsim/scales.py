@@ -228,9 +228,8 @@ def top_amplification(frequency: float, f0: float) -> float:
 
 
 def resonance_softening(
-    kn: float, mean_diameter: float, grain_density: float, phi0: float, height: float,
-    frequency: float, margin: float = RESONANCE_MARGIN,
-) -> float:  # fmt: skip
-    """The softening s at which f0 = margin · f (f0 ∝ sqrt(s)); above 1 if not reachable."""
-    f0 = shear_resonance(kn, mean_diameter, grain_density, phi0, height)
-    return (margin * frequency / f0) ** 2
+    softening: float, f0: float, frequency: float, margin: float = RESONANCE_MARGIN
+) -> float:
+    """The softening at which f0 = margin · f, given f0 at `softening` (f0 ∝ sqrt(s)); above 1
+    where not reachable."""
+    return softening * (margin * frequency / f0) ** 2

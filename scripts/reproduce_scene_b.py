@@ -561,6 +561,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     softenings = sorted({c.softening for c in done if c.softening is not None})
     phi0s = sorted({round(c.packing_phi0, 4) for c in done if c.packing_phi0 is not None})
     grains = sorted({c.n_grains for c in done if c.n_grains})
+    budgets = budget_rows(cases)
     when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     lines = [
         '# Scene B reproduction (Ben-Zeev et al. 2022, "beyond the near field")',
@@ -648,9 +649,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
                     "product",
                     "ratio",
                 ],
-                budget_rows(cases),
+                budgets,
             )
-            if budget_rows(cases)
+            if budgets
             else ["No case present has a fitted front yet."]
         ),  # fmt: skip
         "",

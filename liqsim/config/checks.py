@@ -33,6 +33,7 @@ from liqsim.scales import (
     diameter_moment,
     diameter_range,
     drag_relaxation_time,
+    resonance_softening,
     top_amplification,
 )
 
@@ -104,7 +105,7 @@ def resonance_warnings(spec: RunSpec, d: Derived) -> list[str]:
         return []
     if d.resonance_ratio >= RESONANCE_MARGIN:
         return []
-    needed = softening * (RESONANCE_MARGIN / d.resonance_ratio) ** 2
+    needed = resonance_softening(softening, d.shear_resonance, f)
     amp = top_amplification(f, d.shear_resonance)
     shaken = (
         f"the top moves up to {amp:.2f} times the wall (shear-beam estimate)"

@@ -120,17 +120,20 @@ def terminal_velocity(spec: RunSpec, kappa0: float, phi0: float) -> float:
     return terminal_velocity_of(kappa0, f.viscosity, phi0, spec.grains.density, f.density)
 
 
+def harmonic_frequencies(spec: RunSpec) -> list[float]:
+    """The frequencies of the spec's harmonic shaking events, in schedule order."""
+    return [ev.frequency for ev in spec.shaking
+            if isinstance(ev, ShakeEvent) and ev.waveform != "record"]  # fmt: skip
+
+
 def first_frequency(spec: RunSpec) -> float | None:
-    for ev in spec.shaking:
-        if isinstance(ev, ShakeEvent) and ev.waveform != "record":
-            return ev.frequency
-    return None
+    fs = harmonic_frequencies(spec)
+    return fs[0] if fs else None
 
 
 def highest_frequency(spec: RunSpec) -> float | None:
     """The highest frequency of the spec's harmonic shaking events (None without any)."""
-    fs = [ev.frequency for ev in spec.shaking
-          if isinstance(ev, ShakeEvent) and ev.waveform != "record"]  # fmt: skip
+    fs = harmonic_frequencies(spec)
     return max(fs) if fs else None
 
 

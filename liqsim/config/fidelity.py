@@ -158,7 +158,7 @@ def guarded_softening(
 def _resonance_guard(spec: RunSpec, softening: float) -> tuple[float, str | None]:
     """`softening`, or the softest one (two digits, rounded up) keeping f0 ≥ margin · f."""
     from liqsim.config.derived import highest_frequency, layer_resonance
-    from liqsim.scales import RESONANCE_MARGIN
+    from liqsim.scales import RESONANCE_MARGIN, resonance_softening
 
     f = highest_frequency(spec)
     if f is None:
@@ -167,7 +167,7 @@ def _resonance_guard(spec: RunSpec, softening: float) -> tuple[float, str | None
     f0 = layer_resonance(spec.model_copy(update={"contact": contact}))
     if f0 >= RESONANCE_MARGIN * f:
         return softening, None
-    s = min(1.0, _round_up(softening * (RESONANCE_MARGIN * f / f0) ** 2))
+    s = min(1.0, _round_up(resonance_softening(softening, f0, f)))
     return s, (
         f"the preset's contact.softening {softening:g} would put the layer's shear resonance "
         f"at f0 = {f0:.3g} Hz, {f0 / f:.2g} times the shaking frequency {f:g} Hz (H = "
