@@ -182,62 +182,42 @@ class FluidCoupling:
         """
         g = self.grid
         t0 = time.perf_counter()
-        ux = _velocity(disp_x, vx, interval, "x")
-        uz = _velocity(disp_z, vz, interval, "z")
+        move_x, move_z, divisor = _movement(disp_x, disp_z, vx, vz, interval)
         n_mobile = int(n_mobile)
-        wall_ux = float(ux[n_mobile]) if ux.shape[0] > n_mobile else 0.0
         sums = self._sums
-        transfer.grains_to_grid(
+        nodal = np.empty_like(self._nodal)  # fresh: the fields below are views into it
+        r2_default = -1.0 if self.r2_default is None else self.r2_default
+        found = transfer.grid_fields(
             np.ascontiguousarray(x, dtype=np.float64),
             np.ascontiguousarray(z, dtype=np.float64),
             np.ascontiguousarray(r, dtype=np.float64),
-            ux,
-            uz,
+            move_x,
+            move_z,
+            divisor,
             n_mobile,
             g.water_level,
             g.dx,
             g.dz,
             g.nx,
             g.nz_cells,
-            sums[0],
-            sums[1],
-            sums[2],
-            sums[3],
-            sums[4],
-        )
-        if self.r2_default is not None:
-            r2_fallback = self.r2_default
-        else:
-            total = float(np.sum(sums[0]))
-            if total <= 0.0:
-                raise ValueError("FluidCoupling.update: no grain lies below the water level")
-            r2_fallback = float(np.sum(sums[3])) / total
-        nodal = self._nodal
-        transfer.nodal_fields(
-            sums[0],
-            sums[1],
-            sums[2],
-            sums[3],
-            sums[4],
             self._cv,
-            r2_fallback,
-            wall_ux,
-            g.nx,
+            r2_default,
             self.porosity_min,
             self.porosity_max,
             transfer.EMPTY_SOLID_FRACTION,
-            nodal[0],
-            nodal[1],
-            nodal[2],
-            nodal[3],
+            sums,
+            nodal,
         )
+        if not found:
+            raise ValueError("FluidCoupling.update: no grain lies below the water level")
         if self.wall_velocity_in_average:
+            wall_ux = float(move_x[n_mobile] / divisor) if move_x.shape[0] > n_mobile else 0.0
             nodal[1], nodal[2] = _wall_in_average(sums, wall_ux, self._cv)
         shape = g.shape
-        self.porosity = nodal[0].reshape(shape).copy()
-        self.solid_velocity_x = nodal[1].reshape(shape).copy()
-        self.solid_velocity_z = nodal[2].reshape(shape).copy()
-        self.mean_square_radius = nodal[3].reshape(shape).copy()
+        self.porosity = nodal[0].reshape(shape)
+        self.solid_velocity_x = nodal[1].reshape(shape)
+        self.solid_velocity_z = nodal[2].reshape(shape)
+        self.mean_square_radius = nodal[3].reshape(shape)
         t1 = time.perf_counter()
         kappa = kozeny_carman_field(self.porosity, self.mean_square_radius, self.alpha)
         if self._coefficients_moved(kappa):
@@ -408,13 +388,28 @@ def _outside_band(new, used, tol):
     return False
 
 
-def _velocity(
-    disp: np.ndarray | None, velocity: np.ndarray | None, interval: float, axis: str
-) -> np.ndarray:
+def _movement(
+    disp_x: np.ndarray | None,
+    disp_z: np.ndarray | None,
+    vx: np.ndarray | None,
+    vz: np.ndarray | None,
+    interval: float,
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """(move_x, move_z, divisor) with velocity = move / divisor: the displacements over the
+    interval where given, else the instantaneous velocities (divisor 1, exact)."""
     if not interval > 0:
         raise ValueError(f"FluidCoupling.update: interval must be > 0, got {interval!r}")
-    if disp is not None:
-        return np.asarray(disp, dtype=np.float64) / interval
-    if velocity is not None:
-        return np.ascontiguousarray(velocity, dtype=np.float64)
-    raise ValueError(f"FluidCoupling.update: give disp_{axis} or v{axis}")
+    if disp_x is not None and disp_z is not None:
+        return (
+            np.ascontiguousarray(disp_x, dtype=np.float64),
+            np.ascontiguousarray(disp_z, dtype=np.float64),
+            float(interval),
+        )
+    for name, value in (("x", vx), ("z", vz)):
+        if value is None:
+            raise ValueError(f"FluidCoupling.update: give disp_{name} or v{name}")
+    return (
+        np.ascontiguousarray(vx, dtype=np.float64),
+        np.ascontiguousarray(vz, dtype=np.float64),
+        1.0,
+    )

@@ -27,6 +27,8 @@ from liqsim.errors import LiqsimError
 from liqsim.fluid.grid import FluidGrid
 from liqsim.fluid.pressure_kernels import (
     _backward_euler_step,
+    _face_transmissibilities,
+    _matrix_values,
     _net_inflow,
     _pressure_gradient,
     _solid_flux_source,
@@ -75,12 +77,10 @@ def face_transmissibilities(
         Shape ``(nz_cells, nx)``: face between nodes (j, i) and (j+1, i); length dx,
         distance dz. Row ``nz_cells-1`` is the face to the Dirichlet top row.
     """
-    k = np.asarray(permeability, dtype=np.float64) / viscosity
-    kr = np.roll(k, -1, axis=1)
-    kx = 2.0 * k * kr / (k + kr)
-    kz = 2.0 * k[:-1] * k[1:] / (k[:-1] + k[1:])
-    tx = kx * (grid.row_height[:, None] / grid.dx)
-    tz = kz * (grid.dx / grid.dz)
+    k = np.ascontiguousarray(permeability, dtype=np.float64)
+    tx = np.empty_like(k)
+    tz = np.empty((k.shape[0] - 1, k.shape[1]))
+    _face_transmissibilities(k, float(viscosity), grid.row_height, grid.dx, grid.dz, tx, tz)
     return tx, tz
 
 
@@ -165,7 +165,6 @@ class MatrixPattern:
         self.grid = grid
         self.n = n
         self._perm = tag.data.astype(np.int64) - 1
-        self._values = np.empty(rows.size)
         self._csr = sp.csr_matrix(
             (tag.data.copy(), tag.indices.copy(), tag.indptr.copy()), shape=(n, n)
         )
@@ -175,20 +174,9 @@ class MatrixPattern:
     ) -> sp.csr_matrix:
         """``diag(diagonal) + θ K`` as CSR (the same object every call, values rewritten)."""
         nzc = self.grid.nz_cells
-        n = self.n
-        txu = tx[:nzc]
-        offx = (-theta * txu).ravel()
-        offz = (-theta * tz[:-1]).ravel()
-        diag = theta * (txu + np.roll(txu, 1, axis=1) + tz)
-        diag[1:] += theta * tz[:-1]
-        v = self._values
-        v[:n] = diagonal + diag.ravel()
-        v[n : 2 * n] = offx
-        v[2 * n : 3 * n] = offx
-        m = offz.size
-        v[3 * n : 3 * n + m] = offz
-        v[3 * n + m :] = offz
-        self._csr.data[:] = v[self._perm]
+        _matrix_values(np.ascontiguousarray(diagonal, dtype=np.float64), float(theta),
+                       np.ascontiguousarray(tx[:nzc]), np.ascontiguousarray(tz), self._perm,
+                       self._csr.data)  # fmt: skip
         return self._csr
 
 
@@ -333,6 +321,7 @@ class PressureSolver:
         self.linear_solver: LinearSolver = make_solver(linear_solver)
         self.allow_unstable = bool(allow_unstable)
         self.pattern = MatrixPattern(grid)
+        self._node_area = grid.node_area
         self._storage: np.ndarray | None = None
         self._tx: np.ndarray | None = None
         self._tz: np.ndarray | None = None
@@ -349,7 +338,7 @@ class PressureSolver:
         kappa = np.asarray(permeability, dtype=np.float64).reshape(self.grid.shape)
         if not (np.all(phi > 0) and np.all(kappa > 0)):
             raise ValueError("porosity and permeability must be positive at every node")
-        self._storage = self.compressibility * phi * self.grid.node_area
+        self._storage = self.compressibility * phi * self._node_area
         self._tx, self._tz = face_transmissibilities(self.grid, kappa, self.viscosity)
         self._matrix_key = None
 

@@ -99,3 +99,50 @@ def _backward_euler_step(
         v = tx[j, i] * (p_new[j, ir] - p_new[j, i]) - tx[j, il] * (p_new[j, i] - p_new[j, il])
         v -= tz[j - 1, i] * (p_new[j, i] - p_new[j - 1, i])
         outflow[i] = 1.0 * v - s[j, i] - change[j, i]
+
+
+@njit(cache=True)
+def _face_transmissibilities(kappa, viscosity, row_height, dx, dz, tx, tz):
+    """`face_transmissibilities` as one loop: T = 2 k k' / (k + k') · length / distance with
+    k = κ/η (the operations and their order of the vectorised form)."""
+    nzn, nx = kappa.shape
+    for j in range(nzn):
+        hx = row_height[j] / dx
+        for i in range(nx):
+            ir = i + 1 if i + 1 < nx else 0
+            k = kappa[j, i] / viscosity
+            kr = kappa[j, ir] / viscosity
+            tx[j, i] = 2.0 * k * kr / (k + kr) * hx
+    zx = dx / dz
+    for j in range(nzn - 1):
+        for i in range(nx):
+            k0 = kappa[j, i] / viscosity
+            k1 = kappa[j + 1, i] / viscosity
+            tz[j, i] = 2.0 * k0 * k1 / (k0 + k1) * zx
+
+
+@njit(cache=True)
+def _matrix_values(diagonal, theta, tx, tz, perm, data):
+    """CSR values of diag(diagonal) + θ K in `MatrixPattern`'s order (diagonal, x faces twice,
+    z faces twice, then permuted into CSR order), the vectorised form's arithmetic."""
+    nzc, nx = tz.shape
+    n = nzc * nx
+    m = (nzc - 1) * nx
+    v = np.empty(3 * n + 2 * m)
+    for j in range(nzc):
+        for i in range(nx):
+            il = i - 1 if i > 0 else nx - 1
+            q = j * nx + i
+            d = theta * (tx[j, i] + tx[j, il] + tz[j, i])
+            if j > 0:
+                d += theta * tz[j - 1, i]
+            v[q] = diagonal[q] + d
+            off = -theta * tx[j, i]
+            v[n + q] = off
+            v[2 * n + q] = off
+            if j < nzc - 1:
+                offz = -theta * tz[j, i]
+                v[3 * n + q] = offz
+                v[3 * n + m + q] = offz
+    for k in range(data.shape[0]):
+        data[k] = v[perm[k]]

@@ -226,28 +226,32 @@ class LaggedLUCG(LinearSolver):
 
 @njit(cache=True)
 def band_cholesky(band):
-    """In-place Cholesky A = L Lᵀ of an SPD band matrix (row-wise Crout).
+    """In-place Cholesky A = L Lᵀ of an SPD band matrix, column by column (right-looking).
 
-    ``band[i, d] = A[i, i − d]`` for d = 0 … u on entry (entries with i − d < 0 unused),
-    ``L[i, i − d]`` on exit. Cost n u²/2 multiply–adds. Returns False if A is not
-    positive definite.
+    ``band[j, d] = A[j + d, j]`` for d = 0 … u on entry (entries with j + d ≥ n unused),
+    ``L[j + d, j]`` on exit: row j of the array is column j of the band, so both the
+    scaling of a column and the rank-one update of the trailing triangle,
+    A[j+a, j+b] −= L[j+a, j] L[j+b, j], run over contiguous memory (1.7 × faster than
+    the row-wise Crout form it replaced, docs/performance.md). Cost n u²/2
+    multiply–adds. Returns False if A is not positive definite.
     """
     n, w = band.shape
     u = w - 1
-    for i in range(n):
-        k0 = max(0, i - u)
-        for j in range(k0, i):
-            s = band[i, i - j]
-            lo = max(k0, j - u)
-            for k in range(lo, j):
-                s -= band[i, i - k] * band[j, j - k]
-            band[i, i - j] = s / band[j, 0]
-        s = band[i, 0]
-        for k in range(k0, i):
-            s -= band[i, i - k] * band[i, i - k]
-        if not s > 0.0:
+    for j in range(n):
+        pivot = band[j, 0]
+        if not pivot > 0.0:
             return False
-        band[i, 0] = np.sqrt(s)
+        ljj = np.sqrt(pivot)
+        band[j, 0] = ljj
+        m = min(u, n - 1 - j)
+        inv = 1.0 / ljj
+        for d in range(1, m + 1):
+            band[j, d] *= inv
+        for b in range(1, m + 1):
+            lb = band[j, b]
+            col = j + b
+            for a in range(b, m + 1):
+                band[col, a - b] -= band[j, a] * lb
     return True
 
 
@@ -272,17 +276,28 @@ def band_cholesky_solve(band, rhs):
     n, w = band.shape
     u = w - 1
     y = rhs.copy()
-    for i in range(n):  # L y = b
-        s = y[i]
-        for k in range(max(0, i - u), i):
-            s -= band[i, i - k] * y[k]
-        y[i] = s / band[i, 0]
-    for i in range(n - 1, -1, -1):  # Lᵀ x = y
-        s = y[i]
-        for k in range(i + 1, min(n, i + u + 1)):
-            s -= band[k, k - i] * y[k]
-        y[i] = s / band[i, 0]
+    for j in range(n):  # L y = b, column by column: y[j+d] −= L[j+d, j] y[j]
+        yj = y[j] / band[j, 0]
+        y[j] = yj
+        m = min(u, n - 1 - j)
+        for d in range(1, m + 1):
+            y[j + d] -= band[j, d] * yj
+    for j in range(n - 1, -1, -1):  # Lᵀ x = y: x[j] = (y[j] − Σ_d L[j+d, j] x[j+d]) / L[j, j]
+        m = min(u, n - 1 - j)
+        s = y[j]
+        for d in range(1, m + 1):
+            s -= band[j, d] * y[j + d]
+        y[j] = s / band[j, 0]
     return y
+
+
+@njit(cache=True)
+def _band_of(data, sel, band_col, band_off, n, u):
+    """The (n, u + 1) band array of `band_cholesky` holding CSR values ``data[sel]``."""
+    band = np.zeros((n, u + 1))
+    for k in range(sel.shape[0]):
+        band[band_col[k], band_off[k]] = data[sel[k]]
+    return band
 
 
 @register("cholesky_banded")
@@ -309,7 +324,7 @@ class BandedCholesky(_CachedFactorization):
     def _band_map(
         matrix: sp.csr_matrix,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray]:
-        """(selected entries, band row, band offset, half-bandwidth, numbering): factor
+        """(selected entries, band column, band offset, half-bandwidth, numbering): factor
         unknown k is matrix unknown perm[k]; the numbering is the identity unless reverse
         Cuthill–McKee gives a narrower band."""
         n = matrix.shape[0]
@@ -326,7 +341,7 @@ class BandedCholesky(_CachedFactorization):
         pr, pc = rank[rows], rank[cols]
         lower = pc <= pr
         u = int(np.max(pr[lower] - pc[lower]))
-        return np.flatnonzero(lower), pr[lower], pr[lower] - pc[lower], u, perm
+        return np.flatnonzero(lower), pc[lower], pr[lower] - pc[lower], u, perm
 
     def current_factor(self, matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray] | None:
         """The band factor of `matrix` and its numbering if the last factorization was of
@@ -352,9 +367,8 @@ class BandedCholesky(_CachedFactorization):
             ):
                 self._map = self._band_map(matrix)
                 self._map_pattern = (matrix.indptr.copy(), matrix.indices.copy())
-            sel, band_row, band_off, u, perm = self._map
-            band = np.zeros((matrix.shape[0], u + 1))
-            band[band_row, band_off] = matrix.data[sel]
+            sel, band_col, band_off, u, perm = self._map
+            band = _band_of(matrix.data, sel, band_col, band_off, matrix.shape[0], u)
             if not band_cholesky(band):
                 raise np.linalg.LinAlgError("cholesky_banded: matrix is not positive definite")
             # factor and numbering change together, only once the factorization succeeded

@@ -258,6 +258,67 @@ def nodal_fields(
 
 
 @njit(cache=True)
+def grid_fields(
+    x: np.ndarray,
+    z: np.ndarray,
+    r: np.ndarray,
+    move_x: np.ndarray,
+    move_z: np.ndarray,
+    interval: float,
+    n_mobile: int,
+    water_level: float,
+    dx: float,
+    dz: float,
+    nx: int,
+    nz_cells: int,
+    control_volume: np.ndarray,
+    r2_default: float,
+    phi_min: float,
+    phi_max: float,
+    empty_fraction: float,
+    sums: np.ndarray,
+    nodal: np.ndarray,
+) -> bool:
+    """`grains_to_grid` then `nodal_fields` in one call, as a coupled update needs them.
+
+    The grain velocity is ``move / interval``: pass each grain's displacement over the
+    coupling interval, or its velocity with ``interval = 1`` (exact). ``r2_default ≤ 0``
+    takes the volume-weighted mean R² of all grains in the water as the r̄² of empty
+    nodes; the wall's velocity is that of the first wall grain. ``sums`` (5, n_nodes)
+    receives the scattered sums, ``nodal`` (4, n_nodes) porosity, u_x, u_z and r̄². One
+    call instead of two kernels and the NumPy steps between them (docs/performance.md).
+
+    Returns
+    -------
+    bool
+        False if no grain lies below the water level (nothing is written to ``nodal``).
+    """
+    n_total = x.shape[0]
+    ux = np.empty(n_total)
+    uz = np.empty(n_total)
+    for k in range(n_total):
+        ux[k] = move_x[k] / interval
+        uz[k] = move_z[k] / interval
+    grains_to_grid(x, z, r, ux, uz, n_mobile, water_level, dx, dz, nx, nz_cells,
+                   sums[0], sums[1], sums[2], sums[3], sums[4])  # fmt: skip
+    fallback = r2_default
+    if not r2_default > 0.0:
+        total = 0.0
+        weighted = 0.0
+        for n in range(sums.shape[1]):
+            total += sums[0, n]
+            weighted += sums[3, n]
+        if total <= 0.0:
+            return False
+        fallback = weighted / total
+    wall_ux = ux[n_mobile] if n_total > n_mobile else 0.0
+    nodal_fields(sums[0], sums[1], sums[2], sums[3], sums[4], control_volume, fallback,
+                 wall_ux, nx, phi_min, phi_max, empty_fraction,
+                 nodal[0], nodal[1], nodal[2], nodal[3])  # fmt: skip
+    return True
+
+
+@njit(cache=True)
 def seepage_force(
     x: np.ndarray,
     z: np.ndarray,

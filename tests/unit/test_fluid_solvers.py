@@ -138,3 +138,34 @@ def test_banded_cholesky_keeps_its_factor_after_a_failed_factorization():
         s.solve(a2, b)
     x = s.solve(a1, b)
     assert np.linalg.norm(a1 @ x - b) <= 1e-12 * np.linalg.norm(b)
+
+
+def test_band_cholesky_factor_is_the_dense_cholesky_factor():
+    """The column-wise band factor holds L of A = L Lᵀ: against numpy's dense Cholesky of
+    a random SPD band matrix (n = 60, u = 7, diagonally dominant) to 1e-13 of max |L|, and
+    a solve with it gives A x = b to 1e-13. A matrix with a negative pivot is refused."""
+    from liqsim.fluid.solvers import band_cholesky, band_cholesky_solve
+
+    rng = np.random.default_rng(5)
+    n, u = 60, 7
+    dense = np.zeros((n, n))
+    for d in range(1, u + 1):
+        off = -rng.uniform(0.1, 1.0, n - d)
+        dense += np.diag(off, -d) + np.diag(off, d)
+    dense += np.diag(np.abs(dense).sum(axis=1) + rng.uniform(0.5, 1.0, n))
+    band = np.zeros((n, u + 1))
+    for d in range(u + 1):
+        band[: n - d, d] = np.diag(dense, -d)
+    assert band_cholesky(band)
+    lower = np.linalg.cholesky(dense)
+    for d in range(u + 1):
+        np.testing.assert_allclose(
+            band[: n - d, d], np.diag(lower, -d), rtol=0, atol=1e-13 * np.abs(lower).max()
+        )
+    b = rng.standard_normal(n)
+    x = band_cholesky_solve(band, b)
+    assert np.linalg.norm(dense @ x - b) <= 1e-13 * np.linalg.norm(b)
+    bad = np.zeros((n, u + 1))
+    bad[:, 0] = 1.0
+    bad[3, 0] = -1.0
+    assert not band_cholesky(bad)

@@ -136,3 +136,34 @@ def test_interpolation_helper_matches_kernel_weights() -> None:
     z = rng.uniform(0, grid.water_level, 50)
     got = tr.interpolate_nodal(grid, field, x, z)
     np.testing.assert_allclose(got, 2.0 + 3.0 * z, rtol=1e-12)
+
+
+def test_fused_grid_fields_equal_the_two_kernels() -> None:
+    """`grid_fields` (one call per coupled update) gives what `grains_to_grid` then
+    `nodal_fields` give, bit for bit, on a random layer with wall grains, a given r̄² and
+    grains above the water level; displacements over an interval give velocity
+    displacement / interval. Without grains in the water and no r̄² given it reports False."""
+    rng = np.random.default_rng(2)
+    grid = make_grid(0.2, 0.1, 0.02, D_GRAIN)
+    n_mobile, n_wall = 150, 20
+    x = np.concatenate([rng.uniform(0, 0.2, n_mobile), (np.arange(n_wall) + 0.5) * 0.01])
+    z = np.concatenate([rng.uniform(0.002, 0.12, n_mobile), np.zeros(n_wall)])
+    r = rng.uniform(0.004, 0.006, x.size)
+    interval = 3.7e-5
+    dx_, dz_ = rng.normal(0, 1e-6, x.size), rng.normal(0, 1e-6, x.size)
+    dx_[n_mobile:] = 2e-7
+    dz_[n_mobile:] = 0.0
+    ux, uz = dx_ / interval, dz_ / interval
+    ref = nodal(grid, scatter(grid, x, z, r, ux, uz, n_mobile), r2_default=2.3e-5,
+                wall_ux=ux[n_mobile])  # fmt: skip
+    n = grid.nz_nodes * grid.nx
+    sums, out = np.zeros((5, n)), np.zeros((4, n))
+    args = (grid.water_level, grid.dx, grid.dz, grid.nx, grid.nz_cells,
+            grid.control_volume.ravel(), 2.3e-5, tr.POROSITY_MIN, tr.POROSITY_MAX,
+            tr.EMPTY_SOLID_FRACTION, sums, out)  # fmt: skip
+    assert tr.grid_fields(x, z, r, dx_, dz_, interval, n_mobile, *args)
+    for a, b in zip(out, ref, strict=True):
+        np.testing.assert_array_equal(a.reshape(grid.shape), b)
+    dry = np.full_like(z, 1.0)  # every grain above the water: no mean R² to fall back on
+    no_default = args[:6] + (-1.0,) + args[7:]
+    assert not tr.grid_fields(x, dry, r, dx_, dz_, interval, n_mobile, *no_default)
