@@ -455,9 +455,10 @@ class PressureSolver:
     def _backward_euler_banded(
         self, p_old: np.ndarray, dt: float, s: np.ndarray, top: float | np.ndarray
     ) -> np.ndarray | None:
-        """The backward-Euler step in one kernel when the band factor of its matrix is at
-        hand (the coupled model's usual update: same interval, reused coefficients); None
-        otherwise. The arithmetic is that of the general path, bit for bit."""
+        """The backward-Euler step in one kernel with the band factor of its matrix (made
+        first if the coefficients or the interval changed); None where it does not apply
+        (another scheme or solver, the start-up steps, a top pressure varying along the
+        row). The arithmetic is that of the general path, bit for bit."""
         if (
             self.scheme.theta != 1.0
             or self.scheme.startup_remaining > 0
@@ -465,9 +466,11 @@ class PressureSolver:
             or not np.isscalar(top)
         ):
             return None
-        current = self.linear_solver.current_factor(self._implicit_matrix(dt, 1.0))
-        if current is None:
-            return None
+        matrix = self._implicit_matrix(dt, 1.0)
+        current = self.linear_solver.current_factor(matrix)
+        if current is None:  # new coefficients or interval: factorize, then the same kernel
+            self.linear_solver.factorize(matrix)
+            current = self.linear_solver.current_factor(matrix)
         factor, perm = current
         storage, tx, tz = self._require()
         p_old = np.ascontiguousarray(p_old)

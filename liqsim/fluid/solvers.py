@@ -352,28 +352,32 @@ class BandedCholesky(_CachedFactorization):
         self.n_solves += 1
         return self._factor, self._perm
 
+    def factorize(self, matrix: sp.csr_matrix) -> None:
+        """Factorize `matrix` (its band map is rebuilt only for a new sparsity pattern); the
+        factor and numbering change together, only once the factorization succeeded."""
+        pattern = self._map_pattern
+        if (
+            self._map is None
+            or pattern is None
+            or pattern[0].shape != matrix.indptr.shape
+            or pattern[1].shape != matrix.indices.shape
+            or not _equal(pattern[0], matrix.indptr)
+            or not _equal(pattern[1], matrix.indices)
+        ):
+            self._map = self._band_map(matrix)
+            self._map_pattern = (matrix.indptr.copy(), matrix.indices.copy())
+        sel, band_col, band_off, u, perm = self._map
+        band = _band_of(matrix.data, sel, band_col, band_off, matrix.shape[0], u)
+        if not band_cholesky(band):
+            raise np.linalg.LinAlgError("cholesky_banded: matrix is not positive definite")
+        self._factor, self._perm = band, perm
+        self._remember(matrix)
+
     def solve(
         self, matrix: sp.csr_matrix, rhs: np.ndarray, x0: np.ndarray | None = None
     ) -> np.ndarray:
         if self._stale(matrix):
-            pattern = self._map_pattern
-            if (
-                self._map is None
-                or pattern is None
-                or pattern[0].shape != matrix.indptr.shape
-                or pattern[1].shape != matrix.indices.shape
-                or not _equal(pattern[0], matrix.indptr)
-                or not _equal(pattern[1], matrix.indices)
-            ):
-                self._map = self._band_map(matrix)
-                self._map_pattern = (matrix.indptr.copy(), matrix.indices.copy())
-            sel, band_col, band_off, u, perm = self._map
-            band = _band_of(matrix.data, sel, band_col, band_off, matrix.shape[0], u)
-            if not band_cholesky(band):
-                raise np.linalg.LinAlgError("cholesky_banded: matrix is not positive definite")
-            # factor and numbering change together, only once the factorization succeeded
-            self._factor, self._perm = band, perm
-            self._remember(matrix)
+            self.factorize(matrix)
         self.n_solves += 1
         return band_cholesky_solve_permuted(
             self._factor, self._perm, np.ascontiguousarray(rhs, dtype=np.float64)

@@ -169,3 +169,35 @@ def test_band_cholesky_factor_is_the_dense_cholesky_factor():
     bad[:, 0] = 1.0
     bad[3, 0] = -1.0
     assert not band_cholesky(bad)
+
+
+def test_one_kernel_backward_euler_step_is_the_general_path_bit_for_bit():
+    """Scene A's grid, backward Euler with `cholesky_banded`: the one-kernel step (a scalar
+    top pressure) and the general path (the same zero top pressure given per column) give
+    the same P', storage change and outflow bit for bit, over three steps with new
+    coefficients before the third (the kernel path then factorizes first), and both
+    factorize exactly twice."""
+    g = make_grid(0.8, 0.28, 0.02, 0.01)
+    rng = np.random.default_rng(4)
+    solvers = [
+        PressureSolver(g, compressibility=4.5e-10, viscosity=1e-3, linear_solver="cholesky_banded")
+        for _ in range(2)
+    ]
+    p = [np.zeros(g.shape), np.zeros(g.shape)]
+    phi = rng.uniform(0.40, 0.46, g.shape)
+    kappa = 10 ** rng.uniform(-11, -10, g.shape)
+    for step in range(3):
+        if step != 1:
+            for s in solvers:
+                s.set_coefficients(phi, kappa)
+            kappa = kappa * (1 + 0.01 * rng.standard_normal(g.shape))
+        source = 1e-7 * rng.standard_normal(g.shape)
+        p[0] = solvers[0].step(p[0], 1e-4, source, 0.0)
+        p[1] = solvers[1].step(p[1], 1e-4, source, np.zeros(g.nx))
+        np.testing.assert_array_equal(p[0], p[1])
+        np.testing.assert_array_equal(
+            solvers[0].last_storage_change, solvers[1].last_storage_change
+        )
+        np.testing.assert_array_equal(solvers[0].last_outflow, solvers[1].last_outflow)
+    assert [s.linear_solver.n_factorizations for s in solvers] == [2, 2]
+    assert np.abs(p[0]).max() > 0.0
