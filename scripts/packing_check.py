@@ -19,7 +19,6 @@ docs/packing.md says what it shows).
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import subprocess
 import sys
@@ -33,6 +32,7 @@ from liqsim.analysis import study
 from liqsim.output.packing_io import read_packing
 from liqsim.preparation import cached_packing_path, packing_key, preparation_spec
 from liqsim.sweep import load_sweep
+from liqsim.sweep.summary import read_summary
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = ROOT / "configs" / "sweep_scene_a_packing_check.yaml"
@@ -45,7 +45,7 @@ def _num(row: dict, key: str, fmt: str, scale: float = 1.0) -> str:
 
 def table(out_dir: Path) -> list[str]:
     """Markdown rows for every case of the sweep (missing results say so)."""
-    rows = {r["id"]: r for r in csv.DictReader((out_dir / "summary.csv").open())}
+    rows = read_summary(out_dir / "summary.csv")
     lines = [
         "| case | mode | H (m) | σ(d) (mm) | deposition μ | row pitch | prep. shaking Γ, s "
         "| prep. softening | softening | γ (1/s) | γ_t/γ | k_t/k_n | A (mm) "

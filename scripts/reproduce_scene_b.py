@@ -42,6 +42,7 @@ from liqsim.output.packing_io import read_packing
 from liqsim.sweep.columns import SUMMARY_FIELDS
 from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
+from liqsim.sweep.summary import read_summary
 
 REPO = report_tools.REPO
 SWEEP = "configs/sweep_scene_b.yaml"
@@ -131,11 +132,8 @@ def _cell(value: str) -> Any:
 
 def read_kept(path: Path) -> dict[str, dict[str, Any]]:
     """The finished cases of a committed summary CSV (status ok), id -> typed row."""
-    if not path.is_file():
-        return {}
-    with path.open(newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    return {r["id"]: {k: _cell(v) for k, v in r.items()} for r in rows if r.get("status") == "ok"}
+    rows = read_summary(path, ok_only=True)
+    return {case_id: {k: _cell(v) for k, v in r.items()} for case_id, r in rows.items()}
 
 
 def kept_case(case: Case, row: dict[str, Any]) -> Case:
@@ -467,10 +465,9 @@ def fill_lines(cases: list[Case]) -> list[str]:
 
 def before_fix_rows(cases: list[Case], path: Path) -> list[list[str]]:
     """Per case present both here and in the summary from before the fill fix: old, new."""
-    if not path.is_file():
+    before = read_summary(path)
+    if not before:
         return []
-    with path.open(newline="", encoding="utf-8") as f:
-        before = {row["id"]: row for row in csv.DictReader(f)}
 
     rows = []
     for c in cases:

@@ -45,6 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from liqsim.scales import RESONANCE_MARGIN
+from liqsim.sweep.summary import read_summary
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -315,12 +316,7 @@ def read_rows(
     from liqsim.sweep.results import is_complete, result_state, stored_summary
 
     by_id: dict[str, dict[str, Any]] = {}
-    summary = results / "summary.csv"
-    if summary.is_file():
-        with summary.open(newline="") as f:
-            for row in csv.DictReader(f):
-                if row.get("status") == "ok":
-                    by_id[row["id"]] = row
+    by_id.update(read_summary(results / "summary.csv", ok_only=True))
     rows, missing = [], []
     for case_id in case_ids:
         row = by_id.get(case_id)
@@ -342,10 +338,7 @@ def read_rows(
 
 def read_kept(path: Path) -> dict[str, dict[str, Any]]:
     """The rows of a per-run CSV (write_runs), id -> row; empty where there is none."""
-    if not path.is_file():
-        return {}
-    with path.open(newline="", encoding="utf-8") as f:
-        return {row["id"]: row for row in csv.DictReader(f)}
+    return read_summary(path)
 
 
 def write_runs(rows: list[dict[str, Any]], path: Path) -> None:

@@ -55,6 +55,28 @@ def summary_row(sweep: Sweep, case: Case, outcome: dict[str, Any]) -> dict[str, 
     return {k: _cell(v) for k, v in row.items()}
 
 
+def read_summary(path: Path, *, ok_only: bool = False) -> dict[str, dict[str, str]]:
+    """The rows of a `summary.csv` (or a committed copy of one), case id -> row as text.
+
+    Parameters
+    ----------
+    path : Path
+        The CSV; a missing file gives no rows.
+    ok_only : bool
+        Keep only the cases whose ``status`` is ``ok`` (finished and analysed).
+
+    Returns
+    -------
+    dict
+        Id -> column -> text, in file order (empty cells are "").
+    """
+    if not path.is_file():
+        return {}
+    with path.open(newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    return {r[ID_COLUMN]: r for r in rows if not ok_only or r.get("status") == "ok"}
+
+
 class SummaryWriter:
     """`summary.csv`, appended and flushed row by row, rewritten in case order at the end."""
 

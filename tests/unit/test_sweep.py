@@ -244,6 +244,14 @@ def test_summary_rows_and_writer(tmp_path):
     assert [r["id"] for r in csv.DictReader(out.open())] == ["a", "b"]
     with out.open() as fh:
         assert next(csv.reader(fh)) == sweep.columns
+    # read back by the reports' reader: every row, or the finished ones only
+    from liqsim.sweep.summary import read_summary
+
+    assert list(read_summary(out)) == ["a", "b"]
+    assert read_summary(out)["b"]["error"] == "boom twice"
+    assert list(read_summary(out, ok_only=True)) == ["a"]
+    assert read_summary(out, ok_only=True)["a"] == next(csv.DictReader(out.open()))
+    assert read_summary(tmp_path / "none.csv") == {}
 
 
 def test_eta_text_scales_this_sittings_mean_by_the_rounds_left():
