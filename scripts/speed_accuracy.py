@@ -315,8 +315,7 @@ def read_rows(
     with none of these."""
     from liqsim.sweep.results import is_complete, result_state, stored_summary
 
-    by_id: dict[str, dict[str, Any]] = {}
-    by_id.update(read_summary(results / "summary.csv", ok_only=True))
+    by_id: dict[str, dict[str, Any]] = read_summary(results / "summary.csv", ok_only=True)
     rows, missing = [], []
     for case_id in case_ids:
         row = by_id.get(case_id)

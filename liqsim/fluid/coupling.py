@@ -123,7 +123,6 @@ class FluidCoupling:
         n_nodes = grid.nz_nodes * grid.nx
         self._cv = grid.control_volume.ravel().copy()
         self._sums = np.zeros((5, n_nodes))  # solid, mom_x, mom_z, r2, mobile solid
-        self._nodal = np.zeros((4, n_nodes))  # porosity, ux, uz, r2
         self.pressure = np.zeros(shape)
         self.porosity = np.full(shape, self.porosity_max)
         self.coefficient_porosity = np.full(shape, self.porosity_max)
@@ -185,7 +184,8 @@ class FluidCoupling:
         move_x, move_z, divisor = _movement(disp_x, disp_z, vx, vz, interval)
         n_mobile = int(n_mobile)
         sums = self._sums
-        nodal = np.empty_like(self._nodal)  # fresh: the fields below are views into it
+        # porosity, u_x, u_z, r̄²: a fresh array each update, the fields below are views into it
+        nodal = np.empty((4, sums.shape[1]))
         r2_default = -1.0 if self.r2_default is None else self.r2_default
         found = transfer.grid_fields(
             np.ascontiguousarray(x, dtype=np.float64),
