@@ -9,6 +9,10 @@ parameters one to one:
   not as a ratio to k_n; the ratio k_t/k_n = 2.64 is applied before writing).
 - ``gamma_n`` = γ (s⁻¹): LAMMPS's normal damping force is m_eff γ_n v_n, the m_eff
   convention liqsim uses; ``gamma_t`` = 0 and ``dampflag`` = 0 (no tangential dashpot).
+  LAMMPS evaluates the dashpot at the half-step velocity, liqsim at the predicted
+  end-of-step one, and by default lets it pull a separating pair together; the keyword
+  ``limit_damping`` (`input_script`'s option) clamps F_n ≥ 0 as liqsim does. The tangential
+  spring history is the same: the half-step slip times Δt (docs/verification.md).
 - Wall half-grains are a frozen group (``fix freeze``), so LAMMPS takes m_eff = m_i for a
   grain–wall pair, as liqsim does (the wall has infinite mass); the group is moved by
   ``fix move wiggle`` with the benchmark's sine.
@@ -104,9 +108,14 @@ def write_data(path: Path, state, height: float) -> None:
 
 def input_script(
     *, kn: float, kt: float, gamma: float, mu: float, dt: float, skin: float, gravity: float,
-    amplitude: float, frequency: float, warmup: int, steps: int,
+    amplitude: float, frequency: float, warmup: int, steps: int, limit_damping: bool = False,
 ) -> str:  # fmt: skip
-    """The LAMMPS input: read ``layer.data``, warm up `warmup` steps, time `steps`."""
+    """The LAMMPS input: read ``layer.data``, warm up `warmup` steps, time `steps`.
+
+    `limit_damping`: clamp the normal force at zero as liqsim does (LAMMPS's keyword; by
+    default gran/hooke/history lets the dashpot pull a separating pair together).
+    """
+    limit = " limit_damping" if limit_damping else ""
     return f"""# liqsim peer benchmark (written by liqsim.peer)
 units           si
 dimension       2
@@ -119,7 +128,7 @@ group           mobile type 1
 group           wall type 2
 neighbor        {skin!r} bin
 neigh_modify    delay 0 every 1 check yes exclude type 2 2
-pair_style      gran/hooke/history {kn!r} {kt!r} {gamma!r} 0.0 {mu!r} 0
+pair_style      gran/hooke/history {kn!r} {kt!r} {gamma!r} 0.0 {mu!r} 0{limit}
 pair_coeff      * *
 fix             frz wall freeze
 fix             shk wall move wiggle {amplitude!r} 0.0 0.0 {1.0 / frequency!r}

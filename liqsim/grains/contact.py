@@ -8,7 +8,7 @@ from numba import njit
 
 
 @njit(cache=True, inline="always")
-def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
+def contact_force(delta, vn, vt, vs, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
     """Normal and tangential force magnitudes of one contact, and its new tangential history.
 
     docs/physics.md §2:
@@ -16,7 +16,7 @@ def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
       speed (−v_n, positive when the grains close in), so F_n = k_n δ + γ m_eff vn.
       γ follows the m_eff convention (γ = 2.16e5 s⁻¹, k_n = 1e8 N/m, mean grains: the
       unclamped restitution is ≈ 0.39; see liqsim.scales for the clamped one).
-      Cundall-Strack: ξ ← ξ + v_t Δt, F_t = −k_t ξ − γ_t m_eff v_t, capped at μ F_n; when
+      Cundall-Strack: ξ ← ξ + v_s Δt, F_t = −k_t ξ − γ_t m_eff v_t, capped at μ F_n; when
       sliding, ξ is rescaled so that spring and dashpot together give the cap,
       ξ = −(F_t + γ_t m_eff v_t)/k_t (with γ_t = 0: |ξ| = μ F_n / k_t). γ_t is the
       tangential dashpot (`contact.tangential_damping_ratio` × γ; 0, none, by default: the
@@ -28,7 +28,11 @@ def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
     ----------
     delta : overlap r_i + r_j − d (> 0 in contact)
     vn : approach speed of the contact points along n (from i towards j)
-    vt : tangential slip speed of i's contact point relative to j's, along t
+    vt : tangential slip speed of i's contact point relative to j's, along t (the dashpot's)
+    vs : the same from the velocities that moved the grains over this step, so that ξ
+         accumulates the contact points' actual relative displacement (docs/physics.md
+         §2); in `liqsim.grains.kernels.advance` the half-step velocities, where `vt` is
+         from the predicted end-of-step ones
     xi : tangential spring elongation before this step
     gamma_t : tangential dashpot coefficient (1/s, on m_eff); 0 for none
     """
@@ -39,7 +43,7 @@ def contact_force(delta, vn, vt, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
     fn = kn * delta + gamma * m_eff * vn
     fn = fn if fn > 0.0 else 0.0
     inv_kt = 1.0 / kt if kt > 0.0 else 0.0
-    xi_new = xi + vt * dt
+    xi_new = xi + vs * dt
     dash = gamma_t * m_eff * vt
     ft = -kt * xi_new - dash
     cap = mu * fn

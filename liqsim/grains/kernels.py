@@ -73,13 +73,16 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
 # the pair loop: the hpp step is ~4% faster, bit for bit the same (docs/performance.md)
 @njit(cache=True, error_model="numpy")
 def _chunk_forces(
-    lo, hi, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
+    lo, hi, x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
     n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
 ):  # fmt: skip
     """Forces of the grains lo..hi−1 and of their pairs; returns the largest overlap / radius.
 
     m du/dt = m g − V_imm ρ_f g + Σ_j F_ij + F_ext (docs/physics.md §2; F_ext is the seepage force).
+    (vx, vz, w) are the velocities the dashpots use, (sx, sz, sw) those whose product with
+    Δt is the step's displacement, which the tangential springs accumulate (in `advance`
+    the predicted end-of-step and the half-step velocities; the same arrays elsewhere).
     Reactions on grains j ≥ hi are stored per contact in (cfx, cfz, ctq) for the serial
     pass of `compute_forces`. Forces on wall grains are not accumulated (the wall's motion
     is prescribed). The per-contact F_n, F_t (`fn_store`, `ft_store`, read by the output)
@@ -99,6 +102,9 @@ def _chunk_forces(
         vxi = vx[i]
         vzi = vz[i]
         wri = w[i] * ri
+        sxi = sx[i]
+        szi = sz[i]
+        swri = sw[i] * ri
         imi = inv_m[i]
         # i's sums held in registers; they already hold the reactions of pairs (i', i),
         # i' < i, so the summation order is that of adding into fx[i] directly
@@ -134,9 +140,14 @@ def _chunk_forces(
             tz = nx
             vn = vcx * nx + vcz * nz
             vt = vcx * tx + vcz * tz
+            # the same with the velocities that moved the grains: the slip ξ accumulates
+            swrj = sw[j] * rj
+            scx = (sxi + swri * nz) - (sx[j] - swrj * nz)
+            scz = (szi - swri * nx) - (sz[j] + swrj * nx)
+            vs = scx * tx + scz * tz
             m_eff = 1.0 / (imi + inv_m[j])
             fn, ft, xi[k] = contact_force(
-                delta, vn, vt, xi[k], m_eff, kn, kt, gamma, gamma_t, mu, dt
+                delta, vn, vt, vs, xi[k], m_eff, kn, kt, gamma, gamma_t, mu, dt
             )
             if store:
                 fn_store[k] = fn
@@ -170,14 +181,14 @@ def _chunk_forces(
 
 @njit(cache=True, parallel=True)
 def _forces_threads(
-    bounds, chunk_overlap, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
+    bounds, chunk_overlap, x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
     n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
 ):  # fmt: skip
     for c in prange(bounds.shape[0] - 1):
         chunk_overlap[c] = _chunk_forces(
-            bounds[c], bounds[c + 1], x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
-            start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
+            bounds[c], bounds[c + 1], x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume,
+            ext_fx, ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
             fx, fz, tq,
             store,
@@ -186,7 +197,7 @@ def _forces_threads(
 
 @njit(cache=True)
 def compute_forces(
-    x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
+    x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
     n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
     fx, fz, tq, threads, store=True, chunk_overlap=None,
@@ -202,8 +213,8 @@ def compute_forces(
         chunk_overlap = np.zeros(n_chunks)
     if threads:
         _forces_threads(
-            bounds, chunk_overlap, x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
-            start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
+            bounds, chunk_overlap, x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume,
+            ext_fx, ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
             fx, fz, tq,
             store,
@@ -211,8 +222,8 @@ def compute_forces(
     else:
         for c in range(n_chunks):
             chunk_overlap[c] = _chunk_forces(
-                bounds[c], bounds[c + 1], x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx,
-                ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
+                bounds[c], bounds[c + 1], x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass,
+                volume, ext_fx, ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
                 n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
                 fx, fz, tq,
                 store,
@@ -237,7 +248,8 @@ def _chunk_kick_drift(
 
     The two half-kicks are kept as two additions (not one full kick), so the arithmetic is
     exactly that of separate kick and drift passes. vp = v + Δt a is the predicted
-    end-of-step velocity the contact law uses. `track`: accumulate the displacement since
+    end-of-step velocity the dashpots use; the half-step velocity left in v moves the
+    grains and the tangential springs. `track`: accumulate the displacement since
     the last fluid update (dpp only).
     """
     h = 0.5 * dt
@@ -331,7 +343,7 @@ def forces_once(
     bounds, cross = chunk_plan(start, nbr, n_mobile, n_chunks)
     k = nbr.shape[0]
     return compute_forces(
-        x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
+        x, z, vx, vz, w, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
         start, nbr, xi, fn_store, ft_store, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
         n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
         fx, fz, tq, False, True, None,
@@ -350,11 +362,14 @@ def advance(
 ):  # fmt: skip
     """Advance the grains `n_steps` velocity-Verlet steps of `dt` from time `t`.
 
-    Half-kick, drift, force, half-kick. Velocity-dependent forces (dashpot, tangential
-    slip) use the predicted end-of-step velocity v_n + Δt a_n rather than the half-step
-    one: over random contact-onset phases its mean restitution bias at dt_factor 0.1 is
-    0.3% against 0.8% (docs/verification.md). The dashpot force jumps at contact onset, so
-    a single collision's error is first order in Δt whatever the predictor. The Verlet list
+    Half-kick, drift, force, half-kick. The dashpots use the predicted end-of-step
+    velocity v_n + Δt a_n rather than the half-step one: over random contact-onset phases
+    its mean restitution bias at dt_factor 0.1 is 0.3% against 0.8% (docs/verification.md;
+    tests/verification/test_collision.py fails the half-step one). The dashpot force jumps
+    at contact onset, so a single collision's error is first order in Δt whatever the
+    predictor. The tangential springs' history grows by the half-step (drift) velocities
+    times Δt, the contact points' actual relative displacement over the step; with the
+    predicted velocity it would carry a numerical dashpot k_t Δt/2. The Verlet list
     is rebuilt inside the loop whenever a pair could have closed the skin (2 max
     displacement > skin, wall displacement counted).
 
@@ -450,7 +465,7 @@ def advance(
             wall_ref = wall_x
             n_rebuilds += 1
         ov = compute_forces(
-            x, z, vpx, vpz, vpw, r, inv_m, mass, volume, ext_fx, ext_fz,
+            x, z, vpx, vpz, vpw, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
             n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
             fx, fz, tq, threads, _step == n_steps - 1, chunk_overlap,

@@ -27,10 +27,10 @@ def _forces(model, n_chunks, threads):
     out = [np.empty(n) for _ in range(3)]
     fn, ft = np.zeros(k), np.zeros(k)
     compute_forces(
-        s.x, s.z, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, model.ext_fx, model.ext_fz,
-        s.start, s.nbr, s.xi.copy(), fn, ft, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
-        s.n_mobile, s.width, model.kn, model.kt, model.gamma, 0.0, model.mu, model.dt, 9.81,
-        0.0, 0.0,
+        s.x, s.z, s.vx, s.vz, s.w, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, model.ext_fx,
+        model.ext_fz, s.start, s.nbr, s.xi.copy(), fn, ft, bounds, cross, np.zeros(k),
+        np.zeros(k), np.zeros(k), s.n_mobile, s.width, model.kn, model.kt, model.gamma, 0.0,
+        model.mu, model.dt, 9.81, 0.0, 0.0,
         *out, threads,
     )  # fmt: skip
     return out, cross

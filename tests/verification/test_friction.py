@@ -19,7 +19,7 @@ def test_pointwise_law_sticks_then_caps():
     fn_expected = KN * delta
     xi = 0.0
     for _ in range(400):
-        fn, ft, xi_new = contact_force(delta, 0.0, 1e-3, xi, 1.0, KN, KT, 0.0, 0.0, MU, dt)
+        fn, ft, xi_new = contact_force(delta, 0.0, 1e-3, 1e-3, xi, 1.0, KN, KT, 0.0, 0.0, MU, dt)
         assert fn == pytest.approx(fn_expected)
         if KT * (xi + 1e-3 * dt) <= MU * fn:
             assert ft == pytest.approx(-KT * (xi + 1e-3 * dt))
@@ -31,7 +31,7 @@ def test_pointwise_law_sticks_then_caps():
 
 
 def test_no_attraction():
-    fn, ft, _ = contact_force(1e-7, -10.0, 0.0, 0.0, 1.0, KN, KT, 1e5, 0.0, MU, 1e-6)
+    fn, ft, _ = contact_force(1e-7, -10.0, 0.0, 0.0, 0.0, 1.0, KN, KT, 1e5, 0.0, MU, 1e-6)
     assert fn == 0.0 and ft == 0.0
 
 
@@ -76,12 +76,13 @@ def test_tangential_dashpot_adds_to_the_spring_and_shares_the_cap():
     """F_t = −k_t ξ − γ_t m_eff v_t while sticking; sliding at |F_t| = μ F_n with the
     history rescaled so that spring and dashpot together give the cap."""
     delta, dt, m_eff, gamma_t, vt = 1e-6, 1e-6, 1e-3, 2e5, 1e-3
-    fn, ft, xi = contact_force(delta, 0.0, vt, 0.0, m_eff, KN, KT, 0.0, gamma_t, MU, dt)
+    fn, ft, xi = contact_force(delta, 0.0, vt, vt, 0.0, m_eff, KN, KT, 0.0, gamma_t, MU, dt)
     assert ft == pytest.approx(-KT * vt * dt - gamma_t * m_eff * vt, rel=1e-12)
     assert xi == pytest.approx(vt * dt, rel=1e-12)
     # far beyond the cap: slides, and the spring carries the cap less the dashpot's share
-    fn, ft, xi = contact_force(delta, 0.0, vt, 1.0, m_eff, KN, KT, 0.0, gamma_t, MU, dt)
+    fn, ft, xi = contact_force(delta, 0.0, vt, vt, 1.0, m_eff, KN, KT, 0.0, gamma_t, MU, dt)
     assert ft == pytest.approx(-MU * fn, rel=1e-12)
     assert -KT * xi - gamma_t * m_eff * vt == pytest.approx(ft, rel=1e-12)
     # no dashpot: the law as before, bit for bit
-    assert contact_force(delta, 0.0, vt, 0.0, m_eff, KN, KT, 0.0, 0.0, MU, dt)[1] == -KT * (vt * dt)
+    plain = contact_force(delta, 0.0, vt, vt, 0.0, m_eff, KN, KT, 0.0, 0.0, MU, dt)
+    assert plain[1] == -KT * (vt * dt)
