@@ -1194,6 +1194,12 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f'"{NOT_RUN}".',
         *kept_lines(groups),
         "",
+        "**The tangential-spring fix.** Runs made before 2026-12-24 grew the contacts' "
+        "tangential history by the predicted slip velocity (a numerical tangential dashpot; "
+        "CHANGELOG). The six Γ = 0.25 threshold cases rerun with the fix moved no number of "
+        'this report beyond the seed spread (docs/packing.md, "LAMMPS compacts the same '
+        'packing no faster").',
+        "",
         *settings_lines(thr),
         "",
         "## Definitions",

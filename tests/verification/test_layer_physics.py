@@ -41,8 +41,8 @@ def test_static_contact_stress_follows_sigma0(tmp_path):
 # The papers' threshold (docs/physics.md §5 A, scene A): the layer stays rigid - relative
 # compaction Δ⟨φ⟩/φ0 below 1 % and no shear across it - at Γ ≤ 0.10, and compacts at
 # Γ ≥ 0.20. The tests bracket it there, on a 20 cm wide column (measured over 3 s, seeds 1
-# and 2: Δ⟨φ⟩/φ0 = 0.87 % and 0.02 %, shear ratio 0.022 and 0.001 at Γ = 0.10; 4.1 % and
-# 0.26 at Γ = 0.20). The rigid side holds with little margin: these soft-contact packings
+# and 2: Δ⟨φ⟩/φ0 = 0.87 % and 0.02 %, shear ratio 0.022 and 0.001 at Γ = 0.10; at Γ = 0.20
+# see the test below). The rigid side holds with little margin: these soft-contact packings
 # (pre-shaken dry at Γ = 0.12, φ0 ≈ 0.45, looser than the papers' 0.434) start to compact
 # between Γ = 0.06 and 0.1 (docs/verification.md).
 GAMMA_RIGID = 0.10
@@ -64,10 +64,11 @@ def _shake(path, gamma, seed):
 
 @pytest.fixture(scope="module")
 def shaken(tmp_path_factory):
-    """hpp runs of a 20 cm x 6 cm column: Γ = 0.10 for two seeds, Γ = 0.20 for one."""
+    """hpp runs of a 20 cm x 6 cm column: Γ = 0.10 for two seeds, Γ = 0.20 for three."""
     d = tmp_path_factory.mktemp("shake")
     rigid = [_shake(d / f"rigid{seed}.nc", GAMMA_RIGID, seed) for seed in (1, 2)]
-    return {"rigid": rigid, "compacts": _shake(d / "compacts.nc", GAMMA_COMPACTS, 1)}
+    compacts = [_shake(d / f"compacts{seed}.nc", GAMMA_COMPACTS, seed) for seed in (1, 2, 3)]
+    return {"rigid": rigid, "compacts": compacts}
 
 
 def _compaction(ds) -> float:
@@ -102,9 +103,15 @@ def test_layer_is_rigid_at_the_papers_threshold(shaken):
 
 
 def test_layer_shears_and_compacts_above_the_threshold(shaken):
-    ds = shaken["compacts"]
-    print(f"Γ={GAMMA_COMPACTS}: compaction {_compaction(ds):.2e}, "
-          f"shear ratio {_shear_ratio(ds):.3f}")  # fmt: skip
-    assert _compaction(ds) > RIGID_COMPACTION  # the papers' criterion
-    assert _compaction(ds) > 0.02  # half the 4.1 % measured: a regression bound near it
-    assert _shear_ratio(ds) > 2 * max(_shear_ratio(b) for b in shaken["rigid"])
+    # One realisation says little: over seeds 1-8 (2026-12-24, one thread) this column
+    # compacts by 0.45-4.5 % at Γ = 0.20 (mean 2.7 %; 0.34-4.5 %, mean 2.5 %, before that
+    # day's tangential-spring fix), while its shear ratio stays 0.11-0.36 against 0.002-0.010
+    # at Γ = 0.10. So the papers' criterion is asserted on the mean over three seeds, and the
+    # shear on every one.
+    rigid_shear = max(_shear_ratio(b) for b in shaken["rigid"])
+    for ds in shaken["compacts"]:
+        print(f"Γ={GAMMA_COMPACTS}: compaction {_compaction(ds):.2e}, "
+              f"shear ratio {_shear_ratio(ds):.3f}")  # fmt: skip
+        assert _shear_ratio(ds) > 2 * rigid_shear
+    mean = float(np.mean([_compaction(ds) for ds in shaken["compacts"]]))
+    assert mean > RIGID_COMPACTION  # the papers' criterion
