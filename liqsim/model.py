@@ -18,7 +18,12 @@ from liqsim.config.derived import (
 )
 from liqsim.config.schema import RestEvent, RunSpec, ShakeEvent
 from liqsim.errors import InstabilityError
-from liqsim.grains.diagnostics import contact_stress_planes, layer_scalars, sublayer_fields
+from liqsim.grains.diagnostics import (
+    contact_stress_planes,
+    layer_mean_porosity,
+    layer_scalars,
+    sublayer_fields,
+)
 from liqsim.grains.kernels import advance, forces_once
 from liqsim.grains.neighbors import build_neighbor_list
 from liqsim.grains.state import GrainState
@@ -434,8 +439,7 @@ class Model:
             drained = self.fluid.drained_velocity(centres)
         else:
             pressure, gradient, drained = np.zeros(n_bins), np.zeros(n_bins), np.zeros(n_bins)
-        v_mobile = s.volume[: s.n_mobile].sum() + 0.5 * s.volume[s.n_mobile :].sum()
-        mean_porosity = 1.0 - v_mobile / (area * surface) if surface > 0 else 1.0
+        mean_porosity = layer_mean_porosity(s.volume, s.n_mobile, s.width, self.d_mean, surface)
         out = {
             "u_sx": u_x,
             "u_sz": u_z,

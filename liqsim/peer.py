@@ -79,9 +79,30 @@ def missing_tools(ranks: int) -> str | None:
     return None
 
 
-def write_data(path: Path, state, height: float) -> None:
-    """LAMMPS ``atom_style sphere`` data file of the grain state: type 1 mobile, type 2 wall."""
+def lammps_command(lmp: str, ranks: int, *args: str) -> list[str]:
+    """The command line running `lmp` with `args` on `ranks` MPI ranks (mpirun above one)."""
+    cmd = [lmp, *args]
+    return ["mpirun", "--allow-run-as-root", "-np", str(ranks), *cmd] if ranks > 1 else cmd
+
+
+def lammps_env() -> dict[str, str]:
+    """The environment for a LAMMPS run: this one, with one OpenMP thread per rank."""
+    return {**os.environ, "OMP_NUM_THREADS": "1"}
+
+
+def write_data(path: Path, state, height: float | None = None) -> None:
+    """Write `data_text` of the grain state to `path`."""
+    path.write_text(data_text(state, height))
+
+
+def data_text(state, height: float | None = None) -> str:
+    """LAMMPS ``atom_style sphere`` data file of the grain state: type 1 mobile, type 2 wall.
+
+    `height`: the box top (m); by default 1.5 times the highest mobile grain's top.
+    """
     n, nt = state.n_mobile, state.n_total
+    if height is None:
+        height = float(np.max(state.z[:n] + state.r[:n])) * 1.5
     x, z, r, vx, vz, w = (getattr(state, k).tolist() for k in ("x", "z", "r", "vx", "vz", "w"))
     rho = float(state.density)
     lines = [
@@ -103,20 +124,26 @@ def write_data(path: Path, state, height: float) -> None:
     lines += ["", "Velocities", ""]
     for i in range(nt):
         lines.append(f"{i + 1} {vx[i]!r} {vz[i]!r} 0.0 0.0 0.0 {-w[i]!r}")
-    path.write_text("\n".join(lines) + "\n")
+    return "\n".join(lines) + "\n"
 
 
 def input_script(
     *, kn: float, kt: float, gamma: float, mu: float, dt: float, skin: float, gravity: float,
     amplitude: float, frequency: float, warmup: int, steps: int, limit_damping: bool = False,
+    extra: str = "", purpose: str = "benchmark",
 ) -> str:  # fmt: skip
     """The LAMMPS input: read ``layer.data``, warm up `warmup` steps, time `steps`.
 
     `limit_damping`: clamp the normal force at zero as liqsim does (LAMMPS's keyword; by
     default gran/hooke/history lets the dashpot pull a separating pair together).
+    `extra`: commands (lines) before the runs, e.g. a dump; no warm-up run when `warmup` is
+    0; `purpose` names the input in its first line.
     """
     limit = " limit_damping" if limit_damping else ""
-    return f"""# liqsim peer benchmark (written by liqsim.peer)
+    before = "".join(line + "\n" for line in extra.splitlines())
+    if warmup > 0:
+        before += f"run             {warmup}\n"
+    return f"""# liqsim peer {purpose} (written by liqsim.peer)
 units           si
 dimension       2
 boundary        p f p
@@ -137,8 +164,7 @@ fix             grav mobile gravity {gravity!r} vector 0.0 -1.0 0.0
 fix             e2d all enforce2d
 thermo          0
 timestep        {dt!r}
-run             {warmup}
-run             {steps}
+{before}run             {steps}
 """
 
 
@@ -157,16 +183,12 @@ def run_lammps(model, ranks: int, steps: int, warmup: int, amplitude: float, fre
         dt=float(model.dt), skin=float(model.skin), gravity=float(gravity),
         amplitude=float(amplitude), frequency=float(frequency), warmup=warmup, steps=steps,
     )  # fmt: skip
-    height = float(np.max(s.z[: s.n_mobile] + s.r[: s.n_mobile])) * 1.5
     with tempfile.TemporaryDirectory(prefix="liqsim-peer-") as tmp:
         d = Path(tmp)
-        write_data(d / "layer.data", s, height)
+        write_data(d / "layer.data", s)
         (d / "in.bench").write_text(script)
-        cmd = [lmp, "-in", "in.bench", "-log", "none", "-screen", "lammps.out"]
-        if ranks > 1:
-            cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks), *cmd]
-        env = {**os.environ, "OMP_NUM_THREADS": "1"}
-        proc = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True)
+        cmd = lammps_command(lmp, ranks, "-in", "in.bench", "-log", "none", "-screen", "lammps.out")
+        proc = subprocess.run(cmd, cwd=d, env=lammps_env(), capture_output=True, text=True)
         out = (d / "lammps.out").read_text() if (d / "lammps.out").is_file() else ""
         loops = _LOOP.findall(out + proc.stdout)
         if proc.returncode != 0 or len(loops) < 2:

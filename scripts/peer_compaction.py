@@ -32,7 +32,7 @@ import numpy as np
 
 from liqsim import peer
 from liqsim.config.loading import load_spec
-from liqsim.grains.diagnostics import layer_scalars
+from liqsim.grains.diagnostics import layer_mean_porosity, layer_scalars
 from liqsim.model import Model
 from liqsim.preparation import load_or_prepare
 from liqsim.scales import GRAVITY
@@ -46,8 +46,7 @@ def layer_measures(x, z, r, volume, n_mobile, width, d_mean):
     zeros = np.zeros_like(x)
     mass = np.ones_like(x)  # the kinetic energy is not used
     _, surface = layer_scalars(x, z, zeros, zeros, zeros, r, mass, n_mobile, width, d_mean)
-    solid = volume[:n_mobile].sum() + 0.5 * volume[n_mobile:].sum()
-    return surface, 1.0 - solid / (width * d_mean * surface)
+    return surface, layer_mean_porosity(volume, n_mobile, width, d_mean, surface)
 
 
 def forget_history(model: Model) -> None:
@@ -77,21 +76,27 @@ def run_liqsim(model: Model, duration: float, d_mean: float) -> tuple[np.ndarray
 def lammps_script(model: Model, amplitude: float, frequency: float, per: int, n: int) -> str:
     """The LAMMPS input: the peer's contact law with F_n ≥ 0 (``limit_damping``, as liqsim's),
     full gravity, the sine wall, a dump of the centres every `per` steps."""
-    base = peer.input_script(
-        kn=float(model.kn), kt=float(model.kt), gamma=float(model.gamma), mu=float(model.mu),
-        dt=float(model.dt), skin=float(model.skin), gravity=GRAVITY,
-        amplitude=float(amplitude), frequency=float(frequency), warmup=0, steps=per * n,
+    # no warm-up run: the shaking starts at once
+    dump = (
+        f"dump            trj all custom {per} traj.txt id x y mass\n"
+        "dump_modify     trj sort id format float %.12g"
+    )
+    return peer.input_script(
+        kn=float(model.kn),
+        kt=float(model.kt),
+        gamma=float(model.gamma),
+        mu=float(model.mu),
+        dt=float(model.dt),
+        skin=float(model.skin),
+        gravity=GRAVITY,
+        amplitude=float(amplitude),
+        frequency=float(frequency),
+        warmup=0,
+        steps=per * n,
         limit_damping=True,
+        extra=dump,
+        purpose="compaction",
     )  # fmt: skip
-    lines = base.replace("# liqsim peer benchmark", "# liqsim peer compaction").splitlines()
-    out = []
-    for line in lines:
-        if line.startswith("run             0"):  # no warm-up: the shaking starts at once
-            out.append(f"dump            trj all custom {per} traj.txt id x y mass")
-            out.append("dump_modify     trj sort id format float %.12g")
-            continue
-        out.append(line)
-    return "\n".join(out) + "\n"
 
 
 def run_lammps(model, amplitude, frequency, duration, workdir: Path, d_mean: float, ranks: int):
@@ -109,14 +114,10 @@ def run_lammps(model, amplitude, frequency, duration, workdir: Path, d_mean: flo
     per = max(1, round(SAMPLE_INTERVAL / model.dt))
     n = round(duration / (per * model.dt))
     workdir.mkdir(parents=True, exist_ok=True)
-    height = float(np.max(s.z[: s.n_mobile] + s.r[: s.n_mobile])) * 1.5
     inputs = {
-        "layer.data": None,
+        "layer.data": peer.data_text(s),
         "in.compaction": lammps_script(model, amplitude, frequency, per, n),
     }
-    peer.write_data(workdir / "layer.data.new", s, height)
-    inputs["layer.data"] = (workdir / "layer.data.new").read_text()
-    (workdir / "layer.data.new").unlink()
     done = workdir / "wall_seconds.txt"
     if done.is_file() and all(
         (workdir / k).is_file() and (workdir / k).read_text() == v for k, v in inputs.items()
@@ -126,12 +127,11 @@ def run_lammps(model, amplitude, frequency, duration, workdir: Path, d_mean: flo
         done.unlink(missing_ok=True)
         for k, v in inputs.items():
             (workdir / k).write_text(v)
-        cmd = [lmp, "-in", "in.compaction", "-log", "log.lammps", "-screen", "none"]
-        if ranks > 1:
-            cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks), *cmd]
+        cmd = peer.lammps_command(
+            lmp, ranks, "-in", "in.compaction", "-log", "log.lammps", "-screen", "none"
+        )
         t0 = time.perf_counter()
-        env = {"OMP_NUM_THREADS": "1", "PATH": _path()}
-        subprocess.run(cmd, cwd=workdir, check=True, env=env)
+        subprocess.run(cmd, cwd=workdir, check=True, env=peer.lammps_env())
         wall = time.perf_counter() - t0
         done.write_text(repr(wall))
     rows = []
@@ -146,12 +146,6 @@ def run_lammps(model, amplitude, frequency, duration, workdir: Path, d_mean: flo
         rows.append((k * per * model.dt, *layer_measures(x, z, s.r, s.volume, s.n_mobile,
                                                          s.width, d_mean)))  # fmt: skip
     return np.array(rows), wall, (x, z)
-
-
-def _path() -> str:
-    import os
-
-    return os.environ.get("PATH", "/usr/bin:/bin")
 
 
 def _frames(path: Path, n_atoms: int):

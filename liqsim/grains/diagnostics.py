@@ -10,6 +10,16 @@ from numba import njit
 from liqsim.grains.neighbors import periodic_dx
 
 
+def layer_mean_porosity(volume, n_mobile, width, d_mean, surface):
+    """The layer's mean porosity between the wall line and the surface (the result file's
+    ``mean_porosity``): the mobile grains and the wall's upper half-grains in a slab of the
+    cell's thickness d_mean (monolayer); 1 when there is no surface."""
+    if not surface > 0:
+        return 1.0
+    solid = volume[:n_mobile].sum() + 0.5 * volume[n_mobile:].sum()
+    return 1.0 - solid / (width * d_mean * surface)
+
+
 @njit(cache=True, inline="always")
 def sphere_slab_volume(zc, r, z1, z2):
     """Volume of a sphere (centre height zc, radius r) between the planes z1 < z2.
