@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 import report_tools
+import scene_a_long
 from matplotlib.figure import Figure
 
 from liqsim import __version__
@@ -52,6 +53,7 @@ SWEEPS = {  # in the order the full command runs them: the ~8 h full-stiffness s
     "stiffness": "configs/sweep_scene_a_stiffness.yaml",
     "reserve": "configs/sweep_scene_a_reserve.yaml",
     "springfix": "configs/sweep_scene_a_springfix.yaml",
+    "long": "configs/sweep_scene_a_long.yaml",
     "threshold_kn1": "configs/sweep_scene_a_threshold_kn1.yaml",
 }
 # read by the report but never run by its command: run by the code before the spring fix
@@ -89,6 +91,7 @@ FIGURES = (
     "scene_a_front_maps.png",
     "scene_a_drained.png",
     "scene_a_rate.png",
+    "scene_a_long.png",
 )
 
 
@@ -1361,6 +1364,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     has_thr = threshold_figure(thr, out_dir / FIGURES[0])
     has_comp = compaction_figure(thr, out_dir / FIGURES[1])
     has_rate = rate_figure(thr, out_dir / FIGURES[4])
+    has_long = scene_a_long.long_figure(groups["long"], kn1, RIGID, out_dir / FIGURES[5])
     front = front_section(groups["reserve"], front_ds, out_dir)
     costs, totals = cost_section(groups)
     when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
@@ -1425,6 +1429,21 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     if has_comp:
         lines += [f"![compaction against time]({FIGURES[1]})", ""]
     lines += [
+        "## Over the papers' 10 s of shaking",
+        "",
+        "The papers shook scene A for about 10 s (docs/physics.md §5); the study above shakes "
+        "3 s, and at Γ ≥ 0.20 its compaction is still linear in time when the shaking stops. "
+        "`configs/sweep_scene_a_long.yaml` shakes the study's seed-1 packing (φ0 0.434) for "
+        "10 s at softening 1e-1, so that the 1% line is tested over the papers' duration; "
+        f"each run's first {scene_a_long.PAIRED_TIME:g} s are held against the same seed at "
+        "the papers' stiffness (the table above) to show what the softening moves. Δ⟨φ⟩/φ0 as "
+        "defined above; the rate is the least-squares slope over the last "
+        f"{scene_a_long.LATE_SPAN:g} s; the crossing is the first time its "
+        f"{COMPACTION_WINDOW} s running mean reaches {RIGID:.0%}.",
+        "",
+        *scene_a_long.long_section(groups["long"], kn1, RIGID, COMPACTION_WINDOW, expected),
+        "",
+        *([f"![compaction over 10 s]({FIGURES[5]})", ""] if has_long else []),
         "## Softening check",
         "",
         "Seed 1 at Γ = 0.10 and 0.25: the two numbers at the papers' stiffness (softening 1), "

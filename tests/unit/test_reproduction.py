@@ -337,7 +337,7 @@ def test_cases_whose_files_are_gone_keep_their_entries(tmp_path):
     assert len(case.series["time"]) <= repro.KEPT_POINTS
 
 
-def test_the_command_runs_the_five_sweeps_with_resume_then_reports(tmp_path, monkeypatch):
+def test_the_command_runs_the_six_sweeps_with_resume_then_reports(tmp_path, monkeypatch):
     calls, built = [], []
 
     class Done:
@@ -360,7 +360,7 @@ def test_the_command_runs_the_five_sweeps_with_resume_then_reports(tmp_path, mon
             "--workers",
             "2",
         ]
-        for name in ("threshold", "stiffness", "reserve", "springfix", "threshold_kn1")
+        for name in ("threshold", "stiffness", "reserve", "springfix", "long", "threshold_kn1")
     ]
     assert built and built[0][2] == "python scripts/reproduce_scene_a.py --workers 2"
     calls.clear()

@@ -1,0 +1,14 @@
+# Scene A over the papers' ~10 s of shaking (Ben-Zeev et al. 2020; docs/physics.md §5) from the
+# papers' packing (phi0 0.434, the threshold study's seed-1 packing, prepared at full stiffness):
+# does the compaction that the 3 s threshold study measures at Gamma >= 0.20 (~0.3%, still
+# linear in time at the end of the 3 s) carry on past the 1% line over 10 s, while Gamma = 0.10
+# stays rigid? Softening 1e-1 (dt 3.2x the papers'); docs/reproduction/scene_a.md compares each
+# case's first 3 s with the same case at the papers' stiffness from the same packing
+# (configs/sweep_scene_a_threshold_kn1.yaml). Seed 1.
+# Cost here (1 thread beside two other runs): ~25 min a case.
+base: scene_a_threshold.yaml
+out_dir: ../runs/scene_a_long
+cases:
+  hpp_g250_s1: {fluid.mode: hpp, shaking.0.frequency: 12.0057, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 1}
+  dpp_g250_s1: {fluid.mode: dpp, shaking.0.frequency: 12.0057, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 1}
+  hpp_g100_s1: {fluid.mode: hpp, shaking.0.frequency: 7.5930, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 1}

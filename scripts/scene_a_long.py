@@ -1,0 +1,191 @@
+"""Scene A over the papers' ~10 s of shaking: the report's section and figure.
+
+Imported by scripts/reproduce_scene_a.py (configs/sweep_scene_a_long.yaml). The threshold
+study shakes 3 s; its compaction at Γ ≥ 0.20 is still linear in time at the end of it. These
+runs shake the same packing for 10 s, as the papers did (docs/physics.md §5), and say whether
+the compaction carries on past the rigid line while Γ = 0.10 stays below it.
+
+A case here is any object with ``id``, ``ok``, ``settings`` (mode, gamma, seed, softening,
+duration), ``series`` ("time" since the shaking started, "relative" = Δ⟨φ⟩(t)/φ0) and
+``get(key)`` for its metrics ("relative": the time mean over the last window of shaking).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import report_tools
+
+from liqsim.analysis.study import seed_stats
+
+LATE_SPAN = 3.0  # s: the late compaction rate is the slope over the last LATE_SPAN of shaking
+PAIRED_TIME = 3.0  # s: where a long run is compared with the 3 s run at the papers' stiffness
+
+
+def value_at(series: dict[str, np.ndarray], t: float, window: float) -> float | None:
+    """Mean of Δ⟨φ⟩/φ0 over [t − window, t] (s since the shaking started); None without one."""
+    time, rel = series.get("time"), series.get("relative")
+    if time is None or rel is None:
+        return None
+    sel = (time >= t - window - 1e-9) & (time <= t + 1e-9) & np.isfinite(rel)
+    return float(np.mean(rel[sel])) if sel.any() else None
+
+
+def late_rate(series: dict[str, np.ndarray], t_end: float, span: float = LATE_SPAN) -> float | None:
+    """Least-squares slope of Δ⟨φ⟩/φ0 against time over [t_end − span, t_end] (1/s)."""
+    time, rel = series.get("time"), series.get("relative")
+    if time is None or rel is None:
+        return None
+    sel = (time >= t_end - span - 1e-9) & (time <= t_end + 1e-9) & np.isfinite(rel)
+    if sel.sum() < 3:
+        return None
+    return float(np.polyfit(time[sel], rel[sel], 1)[0])
+
+
+def crossing_time(series: dict[str, np.ndarray], level: float, window: float) -> float | None:
+    """First time the `window` running mean of Δ⟨φ⟩/φ0 reaches `level`; None if it never does."""
+    time, rel = series.get("time"), series.get("relative")
+    if time is None or rel is None or len(time) < 2:
+        return None
+    dt = float(np.median(np.diff(time)))
+    n = max(1, int(round(window / dt)))
+    smooth = np.convolve(np.nan_to_num(rel, nan=-np.inf), np.ones(n) / n, mode="valid")
+    hit = np.nonzero(smooth >= level)[0]
+    return None if hit.size == 0 else float(time[hit[0] + n - 1])
+
+
+def _same(c: Any, mode: str, gamma: float) -> bool:
+    return c.settings.get("mode") == mode and math.isclose(c.settings.get("gamma", -1), gamma)
+
+
+def _fmt(value: float | None, spec: str = ".3g", scale: float = 1.0) -> str:
+    return report_tools.fmt(value, spec, scale, "—")
+
+
+def long_rows(
+    long: Sequence[Any], kn1: Sequence[Any], rigid: float, window: float, expected: Any
+) -> list[dict[str, Any]]:
+    """One row of numbers per long run that ran, with its 3 s counterpart at full stiffness.
+
+    `expected(gamma)` is the paper's state ("rigid", "compacts" or None for the transition).
+    """
+    rows = []
+    for c in long:
+        if not c.ok:
+            continue
+        mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
+        stiff = [k for k in kn1 if k.ok and _same(k, mode, gamma)]
+        paired = next((k for k in stiff if k.settings.get("seed") == seed), None)
+        _, spread, _ = seed_stats([k.get("relative") for k in stiff])
+        at3 = value_at(c.series, PAIRED_TIME, window)
+        final = c.get("relative")
+        duration = float(c.settings.get("duration") or c.series["time"][-1])
+        measured = None if final is None else ("rigid" if final < rigid else "compacts")
+        paper = expected(gamma)
+        rows.append(
+            {
+                "case": c.id,
+                "mode": mode,
+                "gamma": gamma,
+                "softening": c.settings.get("softening"),
+                "duration": duration,
+                "at3": at3,
+                "stiff3": None if paired is None else paired.get("relative"),
+                "spread": spread,
+                "n_stiff": len(stiff),
+                "final": final,
+                "late_rate": late_rate(c.series, duration),
+                "crossing": crossing_time(c.series, rigid, window),
+                "measured": measured,
+                "paper": paper,
+                "ok": None if measured is None or paper is None else measured == paper,
+            }
+        )
+    return rows
+
+
+def long_section(
+    long: Sequence[Any], kn1: Sequence[Any], rigid: float, window: float, expected: Any
+) -> list[str]:
+    """The report's lines: a table of the long runs and what they say about the 1% line."""
+    rows = long_rows(long, kn1, rigid, window, expected)
+    if not rows:
+        return ["Not run yet (`liqsim sweep configs/sweep_scene_a_long.yaml --resume`)."]
+    header = [
+        "case", "mode", "Γ", "softening", "shaken (s)",
+        f"Δ⟨φ⟩/φ0 at {PAIRED_TIME:g} s (%)",
+        f"same seed at the papers' stiffness, {PAIRED_TIME:g} s (%)",
+        "seed spread there (%)", "Δ⟨φ⟩/φ0 at the end (%)",
+        f"rate over the last {LATE_SPAN:g} s (%/s)", f"reaches {rigid:.0%} at (s)",
+        "verdict (paper)",
+    ]  # fmt: skip
+    table_rows = []
+    for r in rows:
+        word = "✓" if r["ok"] else ("✗" if r["ok"] is False else "")
+        paper = r["paper"] or "transition"
+        table_rows.append([
+            r["case"], r["mode"], f"{r['gamma']:.2f}", _fmt(r["softening"], "g"),
+            f"{r['duration']:g}", _fmt(r["at3"], ".3f", 100), _fmt(r["stiff3"], ".3f", 100),
+            f"{_fmt(r['spread'], '.3f', 100)} ({r['n_stiff']} seeds)",
+            _fmt(r["final"], ".3f", 100), _fmt(r["late_rate"], ".3f", 100),
+            _fmt(r["crossing"], ".2f") if r["crossing"] else "never",
+            f"{r['measured']} {word} ({paper})",
+        ])  # fmt: skip
+    lines = report_tools.table(header, table_rows)
+    lines.append("")
+    for r in rows:
+        if r["at3"] is None or r["stiff3"] is None or r["spread"] is None:
+            continue
+        diff = r["at3"] - r["stiff3"]
+        within = abs(diff) < r["spread"]
+        lines.append(
+            f"- {r['case']}: its first {PAIRED_TIME:g} s compact {100 * r['at3']:.3f}% at "
+            f"softening {r['softening']:g} against {100 * r['stiff3']:.3f}% at the papers' "
+            f"stiffness from the same packing ({100 * diff:+.3f} points; the full-stiffness "
+            f"seed spread is {100 * r['spread']:.3f}): "
+            + ("within the spread." if within else "beyond the spread, so this run's softening "
+               "moves its compaction and its verdict rests on it.")
+        )  # fmt: skip
+    rigid_late = [r for r in rows if r["paper"] == "rigid" and r["late_rate"] is not None]
+    compacting = [r for r in rows if r["paper"] == "compacts" and r["late_rate"] is not None]
+    for r in compacting:
+        for q in rigid_late:
+            if q["mode"] != r["mode"] or not q["late_rate"]:
+                continue
+            lines.append(
+                f"- {r['mode']}: over the last {LATE_SPAN:g} s the layer at Γ = {r['gamma']:.2f} "
+                f"still compacts at {100 * r['late_rate']:.3f}%/s, "
+                f"{r['late_rate'] / q['late_rate']:.0f} × the rate at Γ = {q['gamma']:.2f} "
+                f"({100 * q['late_rate']:.4f}%/s)."
+            )
+    return lines
+
+
+def long_figure(long: Sequence[Any], kn1: Sequence[Any], rigid: float, path: Path) -> bool:
+    """Δ⟨φ⟩(t)/φ0 of each long run with its 3 s full-stiffness counterpart; False if none ran."""
+    done = [c for c in long if c.ok]
+    if not done:
+        return False
+    fig, (ax,) = report_tools.figure(1, 4.0, width=7.0)
+    colors = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "0.4")
+    for color, c in zip(colors, done, strict=False):
+        mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
+        label = f"{mode}, Γ = {gamma:.2f}, softening {c.settings.get('softening'):g}"
+        ax.plot(c.series["time"], 100 * c.series["relative"], color=color, label=label)
+        paired = [
+            k for k in kn1 if k.ok and _same(k, mode, gamma) and k.settings.get("seed") == seed
+        ]
+        for k in paired:
+            ax.plot(k.series["time"], 100 * k.series["relative"], color=color, ls="--", lw=1.0,
+                    label=f"{mode}, Γ = {gamma:.2f}, papers' stiffness (3 s)")  # fmt: skip
+    ax.axhline(100 * rigid, color="k", ls=":", lw=0.8, label=f"{rigid:.0%} (rigid below)")
+    ax.set_xlabel("time since the shaking started (s)")
+    ax.set_ylabel(r"$\Delta\langle\phi\rangle/\phi_0$ (%)")
+    ax.set_title("scene A from the papers' packing (φ0 0.434), seed 1")
+    ax.legend(fontsize="x-small")
+    fig.savefig(path, dpi=90)
+    return True
