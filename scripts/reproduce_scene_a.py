@@ -328,6 +328,11 @@ def collect(
                     pass
                 changed = [k for k, v in settings.items() if res.settings.get(k) != v]
                 res.metrics["differs"] = ", ".join(changed)
+                if name == "threshold_kn1" and res.metrics["source_revision"] == NOT_RECORDED:
+                    res.status = (  # written before a2a2928: by the code before the fix
+                        "superseded (the file records no source revision: written before "
+                        "a2a2928, so before the tangential-spring fix)"
+                    )
             elif _key(res) in kept and superseded(kept[_key(res)], name):
                 res.status = (
                     f"superseded (ran at {UNRECORDED_REVISION[name]}, before the "

@@ -578,3 +578,20 @@ def test_full_stiffness_runs_kept_without_a_revision_are_set_apart(tmp_path):
     assert "threshold_kn1/hpp_g250_s1" not in again
     text = repro.build_report(runs, out, "test").read_text()
     assert f"| {repro.PRE_FIX} | hpp_g250_s1 (kept) |" in text
+
+
+def test_a_full_stiffness_file_without_a_revision_is_not_used(tmp_path):
+    """A result file written before files recorded `source_revision` (a2a2928) ran before
+    the tangential-spring fix: the study's table does not read it, whatever its numbers."""
+    runs = tmp_path / "runs" / "scene_a_threshold_kn1"
+    runs.mkdir(parents=True)
+    event = sine_event(3.0, frequency=12.0057)  # Γ = 0.25 at A = 0.431 mm
+    ds = make_dataset(Scenario(mode="hpp", rigid=True, t_end=3.0, schedule=(event,)))
+    ds.attrs.pop("source_revision", None)
+    ds.to_netcdf(runs / "hpp_g250_s1.nc")
+    ds.attrs["source_revision"] = "abc1234"
+    ds.to_netcdf(runs / "hpp_g250_s2.nc")
+    groups, _ = repro.collect(tmp_path / "runs", {})
+    kn1 = {c.id: c for c in groups["threshold_kn1"]}
+    assert kn1["hpp_g250_s1"].status.startswith("superseded (the file records no source")
+    assert not kn1["hpp_g250_s1"].ok and kn1["hpp_g250_s2"].ok
