@@ -82,6 +82,8 @@ FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory (issue 11)
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance (issue 11)
 DRAINED_TOLERANCE = 0.10  # drained-relation slope within 1 ± this
 NOT_RUN = "not run"
+# `analyze`'s numbers that the reserve and long sections show, kept with a case's metrics
+ANALYSIS_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "max_pressure_ratio")
 KEPT_JSON = "scene_a_cases.json"  # the measured cases, beside the report (read_kept)
 KEPT = "kept"
 KEPT_POINTS = 301  # a kept time series is thinned to at most this many samples
@@ -310,9 +312,12 @@ def collect(
                 try:
                     res.metrics, res.series, ds = measure(path)
                     res.status = "ok"
-                    if name == "reserve":  # in memory: the report writes into no result file
+                    if name in ("reserve", "long"):  # in memory: no result file is written
                         try:
                             res.analysis = analyze(ds)
+                            summary = res.analysis.summary
+                            for key in ANALYSIS_KEYS:
+                                res.metrics[key] = summary.get(key)
                         except LiqsimError as exc:
                             res.analysis_error = str(exc)
                         if case.id == FRONT_CASE:

@@ -7,7 +7,8 @@ the compaction carries on past the rigid line while Γ = 0.10 stays below it.
 
 A case here is any object with ``id``, ``ok``, ``settings`` (mode, gamma, seed, softening,
 duration), ``series`` ("time" since the shaking started, "relative" = Δ⟨φ⟩(t)/φ0) and
-``get(key)`` for its metrics ("relative": the time mean over the last window of shaking).
+``get(key)`` for its metrics ("relative": the time mean over the last window of shaking;
+`analyze`'s "front_velocity_ratio" and "max_pressure_ratio"), and ``classification``.
 """
 
 from __future__ import annotations
@@ -103,6 +104,9 @@ def long_rows(
                 "measured": measured,
                 "paper": paper,
                 "ok": None if measured is None or paper is None else measured == paper,
+                "classification": getattr(c, "classification", None),
+                "front_ratio": c.get("front_velocity_ratio"),
+                "p_max": c.get("max_pressure_ratio"),
             }
         )
     return rows
@@ -121,7 +125,7 @@ def long_section(
         f"same seed at the papers' stiffness, {PAIRED_TIME:g} s (%)",
         "seed spread there (%)", "Δ⟨φ⟩/φ0 at the end (%)",
         f"rate over the last {LATE_SPAN:g} s (%/s)", f"reaches {rigid:.0%} at (s)",
-        "verdict (paper)",
+        "verdict (paper)", "max P'/σ0", "classification", "front / theory",
     ]  # fmt: skip
     table_rows = []
     for r in rows:
@@ -134,6 +138,8 @@ def long_section(
             _fmt(r["final"], ".3f", 100), _fmt(r["late_rate"], ".3f", 100),
             _fmt(r["crossing"], ".2f") if r["crossing"] else "never",
             f"{r['measured']} {word} ({paper})",
+            _fmt(r["p_max"], ".2f") if r["mode"] == "dpp" else "—",
+            r["classification"] or "—", _fmt(r["front_ratio"], ".3g"),
         ])  # fmt: skip
     lines = report_tools.table(header, table_rows)
     lines.append("")

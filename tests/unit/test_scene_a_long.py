@@ -80,5 +80,9 @@ def test_the_section_and_figure_say_when_nothing_ran(tmp_path):
     assert "Not run yet" in long.long_section([], [], repro.RIGID, WINDOW, repro.expected)[0]
     assert long.long_figure([], [], repro.RIGID, tmp_path / "f.png") is False
     runs = [_case("dpp", 0.25, _curve(0.0012, 10.0))]
+    runs[0].metrics.update(classification="liquefied", front_velocity_ratio=0.95,
+                           max_pressure_ratio=0.99)  # fmt: skip
+    row = long.long_section(runs, [], repro.RIGID, WINDOW, repro.expected)[2]
+    assert row.endswith("| compacts ✓ (compacts) | 0.99 | liquefied | 0.95 |")
     assert long.long_figure(runs, [], repro.RIGID, tmp_path / "f.png") is True
     assert (tmp_path / "f.png").stat().st_size > 1000
