@@ -112,6 +112,21 @@ def long_rows(
     return rows
 
 
+def extrapolated_crossing(final: float | None, rate: float | None, t_end: float, level: float):
+    """When a curve that ends at `final` (at `t_end`) and rises at `rate` (1/s) would reach
+    `level` if it kept that rate; None when it is not rising."""
+    if final is None or rate is None or rate <= 0:
+        return None
+    return t_end + max(0.0, level - final) / rate
+
+
+def _crossing_text(r: dict[str, Any], level: float) -> str:
+    if r["crossing"] is not None:
+        return f"{r['crossing']:.2f}"
+    guess = extrapolated_crossing(r["final"], r["late_rate"], r["duration"], level)
+    return "never" if guess is None else f"not in the run (≈ {guess:.1f} at the late rate)"
+
+
 def long_section(
     long: Sequence[Any], kn1: Sequence[Any], rigid: float, window: float, expected: Any
 ) -> list[str]:
@@ -136,7 +151,7 @@ def long_section(
             f"{r['duration']:g}", _fmt(r["at3"], ".3f", 100), _fmt(r["stiff3"], ".3f", 100),
             f"{_fmt(r['spread'], '.3f', 100)} ({r['n_stiff']} seeds)",
             _fmt(r["final"], ".3f", 100), _fmt(r["late_rate"], ".3f", 100),
-            _fmt(r["crossing"], ".2f") if r["crossing"] else "never",
+            _crossing_text(r, rigid),
             f"{r['measured']} {word} ({paper})",
             _fmt(r["p_max"], ".2f") if r["mode"] == "dpp" else "—",
             r["classification"] or "—", _fmt(r["front_ratio"], ".3g"),

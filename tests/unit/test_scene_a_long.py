@@ -71,9 +71,11 @@ def test_the_section_gives_the_verdict_over_10_s_and_the_paired_softening_check(
     assert "hpp_g0.25_s1: its first 3 s" in text and "within the spread" in text
     # a run that stays below 1% at Γ = 0.25 is a ✗
     slow = [_case("hpp", 0.25, _curve(0.0005, 10.0))]
-    assert "rigid ✗ (compacts)" in "\n".join(
-        long.long_section(slow, kn1, repro.RIGID, WINDOW, repro.expected)
-    )
+    text = "\n".join(long.long_section(slow, kn1, repro.RIGID, WINDOW, repro.expected))
+    assert "rigid ✗ (compacts)" in text
+    # 0.005 at 10 s (window mean 0.0049375) rising 0.0005/s: 1% at about 20.1 s
+    assert "not in the run (≈ 20.1 at the late rate)" in text
+    assert long.extrapolated_crossing(0.004, -1e-5, 10.0, 0.01) is None
 
 
 def test_the_section_and_figure_say_when_nothing_ran(tmp_path):
