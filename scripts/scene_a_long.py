@@ -5,10 +5,11 @@ study shakes 3 s; its compaction at Γ ≥ 0.20 is still linear in time at the e
 runs shake the same packing for 10 s, as the papers did (docs/physics.md §5), and say whether
 the compaction carries on past the rigid line while Γ = 0.10 stays below it.
 
-A case here is any object with ``id``, ``ok``, ``settings`` (mode, gamma, seed, softening,
-duration), ``series`` ("time" since the shaking started, "relative" = Δ⟨φ⟩(t)/φ0) and
-``get(key)`` for its metrics ("relative": the time mean over the last window of shaking;
-`analyze`'s "front_velocity_ratio" and "max_pressure_ratio"), and ``classification``.
+A case here is any object with ``id``, ``ok``, ``settings`` (mode, gamma, amplitude, kappa0,
+seed, softening, duration), ``series`` ("time" since the shaking started, "relative" =
+Δ⟨φ⟩(t)/φ0) and ``get(key)`` for its metrics ("relative": the time mean over the last window
+of shaking; `analyze`'s "front_velocity_ratio" and "max_pressure_ratio"), and
+``classification``.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import report_tools
 from liqsim.analysis.study import seed_stats
 
 LATE_SPAN = 3.0  # s: the late compaction rate is the slope over the last LATE_SPAN of shaking
+FAR = 10.0  # an extrapolated crossing beyond FAR x the run's duration reads "late rate ≈ 0"
 PAIRED_TIME = 3.0  # s: where a long run is compared with the 3 s run at the papers' stiffness
 
 
@@ -59,8 +61,15 @@ def crossing_time(series: dict[str, np.ndarray], level: float, window: float) ->
     return None if hit.size == 0 else float(time[hit[0] + n - 1])
 
 
-def _same(c: Any, mode: str, gamma: float) -> bool:
-    return c.settings.get("mode") == mode and math.isclose(c.settings.get("gamma", -1), gamma)
+def _same(c: Any, other: Any) -> bool:
+    """The same mode, Γ, amplitude and κ0 (the seed and the softening aside)."""
+    a, b = c.settings, other.settings
+    if a.get("mode") != b.get("mode"):
+        return False
+    return all(
+        math.isclose(a.get(k, math.nan), b.get(k, math.nan), rel_tol=1e-9)
+        for k in ("gamma", "amplitude", "kappa0")
+    )
 
 
 def _fmt(value: float | None, spec: str = ".3g", scale: float = 1.0) -> str:
@@ -79,7 +88,7 @@ def long_rows(
         if not c.ok:
             continue
         mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
-        stiff = [k for k in kn1 if k.ok and _same(k, mode, gamma)]
+        stiff = [k for k in kn1 if k.ok and _same(k, c)]
         paired = next((k for k in stiff if k.settings.get("seed") == seed), None)
         _, spread, _ = seed_stats([k.get("relative") for k in stiff])
         at3 = value_at(c.series, PAIRED_TIME, window)
@@ -124,7 +133,9 @@ def _crossing_text(r: dict[str, Any], level: float) -> str:
     if r["crossing"] is not None:
         return f"{r['crossing']:.2f}"
     guess = extrapolated_crossing(r["final"], r["late_rate"], r["duration"], level)
-    return "never" if guess is None else f"not in the run (≈ {guess:.1f} at the late rate)"
+    if guess is None or guess > FAR * r["duration"]:
+        return "not in the run (late rate ≈ 0)"
+    return f"not in the run (≈ {guess:.1f} at the late rate)"
 
 
 def long_section(
@@ -168,8 +179,9 @@ def long_section(
             f"softening {r['softening']:g} against {100 * r['stiff3']:.3f}% at the papers' "
             f"stiffness from the same packing ({100 * diff:+.3f} points; the full-stiffness "
             f"seed spread is {100 * r['spread']:.3f}): "
-            + ("within the spread." if within else "beyond the spread, so this run's softening "
-               "moves its compaction and its verdict rests on it.")
+            + ("within the spread." if within else
+               f"beyond the spread, so at softening {r['softening']:g} this number is not shown "
+               f"to be the papers'-stiffness one ({100 * diff / r['stiff3']:+.0f}% of it).")
         )  # fmt: skip
     rigid_late = [r for r in rows if r["paper"] == "rigid" and r["late_rate"] is not None]
     compacting = [r for r in rows if r["paper"] == "compacts" and r["late_rate"] is not None]
@@ -197,9 +209,7 @@ def long_figure(long: Sequence[Any], kn1: Sequence[Any], rigid: float, path: Pat
         mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
         label = f"{mode}, Γ = {gamma:.2f}, softening {c.settings.get('softening'):g}"
         ax.plot(c.series["time"], 100 * c.series["relative"], color=color, label=label)
-        paired = [
-            k for k in kn1 if k.ok and _same(k, mode, gamma) and k.settings.get("seed") == seed
-        ]
+        paired = [k for k in kn1 if k.ok and _same(k, c) and k.settings.get("seed") == seed]
         for k in paired:
             ax.plot(k.series["time"], 100 * k.series["relative"], color=color, ls="--", lw=1.0,
                     label=f"{mode}, Γ = {gamma:.2f}, papers' stiffness (3 s)")  # fmt: skip

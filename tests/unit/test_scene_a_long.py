@@ -22,9 +22,10 @@ def _curve(rate, t_end, dt=0.01, saturate=None):
     return {"time": t, "relative": rel}
 
 
-def _case(mode, gamma, series, sweep="long", softening=0.1, seed=1):
+def _case(mode, gamma, series, sweep="long", softening=0.1, seed=1, amplitude=4.31e-4):
     c = repro.CaseResult(sweep, f"{mode}_g{gamma}_s{seed}", Path("x.nc"),
                          {"mode": mode, "gamma": gamma, "seed": seed, "softening": softening,
+                          "amplitude": amplitude, "kappa0": 6.1e-11,
                           "duration": float(series["time"][-1])})  # fmt: skip
     c.status, c.series = "ok", series
     t_end = float(series["time"][-1])
@@ -55,6 +56,8 @@ def test_the_section_gives_the_verdict_over_10_s_and_the_paired_softening_check(
     kn1 = [_case("hpp", 0.25, _curve(r, 3.0), "threshold_kn1", 1.0, seed)
            for r, seed in ((0.0011, 1), (0.0012, 2), (0.0010, 3))]  # fmt: skip
     kn1.append(_case("hpp", 0.10, _curve(0, 3.0, saturate=3e-4), "threshold_kn1", 1.0))
+    # the large-amplitude case at the same Γ is another case: not in the spread, not paired
+    kn1.append(_case("hpp", 0.25, _curve(0.004, 3.0), "threshold_kn1", 1.0, 1, 4.31e-3))
     rows = {r["case"]: r for r in long.long_rows(runs, kn1, repro.RIGID, WINDOW, repro.expected)}
     fast, rigid = rows["hpp_g0.25_s1"], rows["hpp_g0.1_s1"]
     assert fast["measured"] == "compacts" and fast["ok"] is True
@@ -65,6 +68,8 @@ def test_the_section_gives_the_verdict_over_10_s_and_the_paired_softening_check(
     # the 3 s window mean sits at 2.875 s: seed 1 differs by 0.00015/s x 2.875 s = 0.043
     # points, the spread is 0.029: beyond it
     assert "hpp_g0.25_s1: its first 3 s" in text and "beyond the spread" in text
+    assert "(+14% of it)" in text and "| 0.10 | 0.1 | 10 |" in text
+    assert "not in the run (late rate ≈ 0)" in text
     assert "still compacts at 0.125%/s" in text
     kn1[0] = _case("hpp", 0.25, _curve(0.00124, 3.0), "threshold_kn1", 1.0, 1)
     text = "\n".join(long.long_section(runs, kn1, repro.RIGID, WINDOW, repro.expected))
