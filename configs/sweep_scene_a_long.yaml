@@ -15,3 +15,4 @@ cases:
   hpp_g200_s1: {fluid.mode: hpp, shaking.0.frequency: 10.7382, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 1}
   hpp_g250_s2: {fluid.mode: hpp, shaking.0.frequency: 12.0057, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 2}
   dpp_g250_s2: {fluid.mode: dpp, shaking.0.frequency: 12.0057, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 2}
+  dpp_g100_s1: {fluid.mode: dpp, shaking.0.frequency: 7.5930, shaking.0.duration: 10.0, contact.softening: 0.1, seed: 1}
