@@ -5,7 +5,8 @@
 # stays rigid? Softening 1e-1 (dt 3.2x the papers'); docs/reproduction/scene_a.md compares each
 # case's first 3 s with the same case at the papers' stiffness from the same packing
 # (configs/sweep_scene_a_threshold_kn1.yaml). Seed 1, and seed 2 at Gamma = 0.25.
-# Cost here (1 thread beside two other runs): ~25 min a case.
+# Cost here (AMD host, 1 thread beside two full-stiffness runs, 2026-12-24): 12-18 min a case,
+# ~1.7 h for the seven.
 base: scene_a_threshold.yaml
 out_dir: ../runs/scene_a_long
 cases:
