@@ -1,5 +1,5 @@
 # Scene A over the papers' ~10 s of shaking (Ben-Zeev et al. 2020; docs/physics.md §5) from the
-# papers' packing (phi0 0.434, the threshold study's seed-1 packing, prepared at full stiffness):
+# papers' packing (phi0 0.434, the threshold study's packings, prepared at full stiffness):
 # does the compaction that the 3 s threshold study measures at Gamma >= 0.20 (~0.3%, still
 # linear in time at the end of the 3 s) carry on past the 1% line over 10 s, while Gamma = 0.10
 # stays rigid? Softening 1e-1 (dt 3.2x the papers'); docs/reproduction/scene_a.md compares each
