@@ -1443,8 +1443,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         "The papers shook scene A for about 10 s (docs/physics.md §5); the study above shakes "
         "3 s, and at Γ ≥ 0.20 its compaction is still linear in time when the shaking stops. "
-        "`configs/sweep_scene_a_long.yaml` shakes the study's packings (φ0 0.434; seeds in the table) for "
-        "10 s at softening 1e-1, so that the 1% line is tested over the papers' duration; "
+        "`configs/sweep_scene_a_long.yaml` shakes the study's packings (φ0 0.434; seeds in "
+        "the table) for 10 s at softening 1e-1, so that the 1% line is tested over the "
+        "papers' duration; "
         f"each run's first {scene_a_long.PAIRED_TIME:g} s are held against the same seed at "
         "the papers' stiffness (the table above) to show what the softening moves. Δ⟨φ⟩/φ0 as "
         "defined above; the rate is the least-squares slope over the last "
