@@ -320,7 +320,7 @@ def collect(
                                 res.metrics[key] = summary.get(key)
                         except LiqsimError as exc:
                             res.analysis_error = str(exc)
-                        if case.id == FRONT_CASE:
+                        if name == "reserve" and case.id == FRONT_CASE:
                             front_ds = ds
                 except (LiqsimError, KeyError, ValueError, OSError) as exc:
                     res.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"

@@ -595,3 +595,16 @@ def test_a_full_stiffness_file_without_a_revision_is_not_used(tmp_path):
     kn1 = {c.id: c for c in groups["threshold_kn1"]}
     assert kn1["hpp_g250_s1"].status.startswith("superseded (the file records no source")
     assert not kn1["hpp_g250_s1"].ok and kn1["hpp_g250_s2"].ok
+
+
+def test_the_front_section_reads_the_reserve_run_not_the_long_one_of_the_same_name(tmp_path):
+    """The reserve and the 10 s sweeps both have a `dpp_g250_s1`: the front maps and the
+    drained relation are the reserve run's."""
+    runs = tmp_path / "runs"
+    for sweep, t_end in (("scene_a_reserve", 10.0), ("scene_a_long", 6.0)):
+        (runs / sweep).mkdir(parents=True)
+        make_dataset(Scenario(t_end=t_end)).to_netcdf(runs / sweep / "dpp_g250_s1.nc")
+    groups, front_ds = repro.collect(runs, {})
+    assert float(front_ds["time"][-1]) == pytest.approx(10.0, abs=0.05)
+    long_run = next(c for c in groups["long"] if c.id == "dpp_g250_s1")
+    assert long_run.ok and long_run.analysis is not None
