@@ -75,6 +75,7 @@ RIGID = 0.01  # Δ⟨φ⟩/φ0 below this: rigid (issue 11, the paper's "no comp
 RIGID_TRANSMISSION = 0.9
 RIGID_PRESSURE = 0.5
 PAPER_DELTA_PHI = 0.005  # 0.434 -> 0.429 (docs/physics.md §5)
+PAPER_PHI0 = 0.434
 COMPACTION_WINDOW = 0.25  # s, time mean of Δ⟨φ⟩ at the end of shaking
 TRANSMISSION_WINDOW = 1.0  # s, last second of shaking
 FRONT_CASE = "dpp_g250_s1"  # the reserve sweep's 10 s front run
@@ -1452,7 +1453,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"{scene_a_long.LATE_SPAN:g} s; the crossing is the first time its "
         f"{COMPACTION_WINDOW} s running mean reaches {RIGID:.0%}.",
         "",
-        *scene_a_long.long_section(groups["long"], kn1, RIGID, COMPACTION_WINDOW, expected),
+        *scene_a_long.long_section(
+            groups["long"], kn1, RIGID, COMPACTION_WINDOW, expected, PAPER_DELTA_PHI / PAPER_PHI0
+        ),
         "",
         *([f"![compaction over 10 s]({FIGURES[5]})", ""] if has_long else []),
         "## Softening check",

@@ -139,9 +139,18 @@ def _crossing_text(r: dict[str, Any], level: float) -> str:
 
 
 def long_section(
-    long: Sequence[Any], kn1: Sequence[Any], rigid: float, window: float, expected: Any
+    long: Sequence[Any],
+    kn1: Sequence[Any],
+    rigid: float,
+    window: float,
+    expected: Any,
+    reserve: float | None = None,
 ) -> list[str]:
-    """The report's lines: a table of the long runs and what they say about the 1% line."""
+    """The report's lines: a table of the long runs and what they say about the 1% line.
+
+    `reserve` is the papers' whole compaction across a front as Δφ/φ0, to which the line
+    and the runs are compared (omitted when None).
+    """
     rows = long_rows(long, kn1, rigid, window, expected)
     if not rows:
         return ["Not run yet (`liqsim sweep configs/sweep_scene_a_long.yaml --resume`)."]
@@ -183,6 +192,16 @@ def long_section(
                f"beyond the spread, so at softening {r['softening']:g} this number is not shown "
                f"to be the papers'-stiffness one ({100 * diff / r['stiff3']:+.0f}% of it).")
         )  # fmt: skip
+    compacting_ends = [r["final"] for r in rows if r["paper"] == "compacts" and r["final"]]
+    if reserve and compacting_ends:
+        lo, hi = min(compacting_ends), max(compacting_ends)
+        lines.append(
+            f"- The papers' whole compaction across a front is Δφ/φ0 = {100 * reserve:.2f}% "
+            f"(0.434 → 0.429), so the {rigid:.0%} line is {rigid / reserve:.0%} of it: a "
+            "layer passes the line only when nearly all of it has compacted as far as the "
+            f"papers' did. Here the runs at Γ ≥ 0.20 end at {100 * lo:.2f}–{100 * hi:.2f}% "
+            f"({lo / reserve:.0%}–{hi / reserve:.0%} of that reserve)."
+        )
     rigid_late = [r for r in rows if r["paper"] == "rigid" and r["late_rate"] is not None]
     compacting = [r for r in rows if r["paper"] == "compacts" and r["late_rate"] is not None]
     for r in compacting:
