@@ -27,6 +27,7 @@ from liqsim.analysis.study import seed_stats
 LATE_SPAN = 3.0  # s: the late compaction rate is the slope over the last LATE_SPAN of shaking
 FAR = 10.0  # an extrapolated crossing beyond FAR x the run's duration reads "late rate ≈ 0"
 PAIRED_TIME = 3.0  # s: where a long run is compared with the 3 s run at the papers' stiffness
+STOPPED = 1e-6  # 1/s: a late rate below this (1e-4 %/s) is a compaction that has stopped
 
 
 def value_at(series: dict[str, np.ndarray], t: float, window: float) -> float | None:
@@ -206,13 +207,20 @@ def long_section(
     compacting = [r for r in rows if r["paper"] == "compacts" and r["late_rate"] is not None]
     for r in compacting:
         for q in rigid_late:
-            if q["mode"] != r["mode"] or not q["late_rate"]:
+            if q["mode"] != r["mode"]:
                 continue
+            stopped = q["late_rate"] < STOPPED
+            against = (
+                f"while at Γ = {q['gamma']:.2f} the compaction has stopped "
+                f"({100 * q['late_rate']:.4f}%/s)"
+                if stopped
+                else f"{r['late_rate'] / q['late_rate']:.0f} × the rate at "
+                f"Γ = {q['gamma']:.2f} ({100 * q['late_rate']:.4f}%/s)"
+            )
             lines.append(
-                f"- {r['mode']}: over the last {LATE_SPAN:g} s the layer at Γ = {r['gamma']:.2f} "
-                f"still compacts at {100 * r['late_rate']:.3f}%/s, "
-                f"{r['late_rate'] / q['late_rate']:.0f} × the rate at Γ = {q['gamma']:.2f} "
-                f"({100 * q['late_rate']:.4f}%/s)."
+                f"- {r['case']} ({r['mode']}): over the last {LATE_SPAN:g} s the layer at "
+                f"Γ = {r['gamma']:.2f} still compacts at {100 * r['late_rate']:.3f}%/s, "
+                f"{against}."
             )
     return lines
 

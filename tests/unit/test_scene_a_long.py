@@ -70,7 +70,7 @@ def test_the_section_gives_the_verdict_over_10_s_and_the_paired_softening_check(
     assert "hpp_g0.25_s1: its first 3 s" in text and "beyond the spread" in text
     assert "(+14% of it)" in text and "| 0.10 | 0.1 | 10 |" in text
     assert "not in the run (late rate ≈ 0)" in text
-    assert "still compacts at 0.125%/s" in text
+    assert "still compacts at 0.125%/s, while at Γ = 0.10 the compaction has stopped" in text
     text = "\n".join(long.long_section(runs, kn1, repro.RIGID, WINDOW, repro.expected, 0.0115))
     # the Γ = 0.25 run ends at 0.00125 x 9.875 = 1.234%: 107% of a 1.15% reserve
     assert "line is 87% of it" in text and "end at 1.23–1.23% (107%–107% of" in text
