@@ -231,19 +231,21 @@ def long_figure(long: Sequence[Any], kn1: Sequence[Any], rigid: float, path: Pat
     if not done:
         return False
     fig, (ax,) = report_tools.figure(1, 4.0, width=7.0)
-    colors = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "0.4")
-    for color, c in zip(colors, done, strict=False):
+    for idx, c in enumerate(done):
+        color = f"C{idx % 10}"
         mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
-        label = f"{mode}, Γ = {gamma:.2f}, softening {c.settings.get('softening'):g}"
+        label = f"{mode}, Γ = {gamma:.2f}, seed {seed}, softening {c.settings.get('softening'):g}"
         ax.plot(c.series["time"], 100 * c.series["relative"], color=color, label=label)
         paired = [k for k in kn1 if k.ok and _same(k, c) and k.settings.get("seed") == seed]
         for k in paired:
+            stiff = f"{mode}, Γ = {gamma:.2f}, seed {seed}, papers' stiffness (3 s)"
             ax.plot(k.series["time"], 100 * k.series["relative"], color=color, ls="--", lw=1.0,
-                    label=f"{mode}, Γ = {gamma:.2f}, papers' stiffness (3 s)")  # fmt: skip
+                    label=stiff)  # fmt: skip
     ax.axhline(100 * rigid, color="k", ls=":", lw=0.8, label=f"{rigid:.0%} (rigid below)")
     ax.set_xlabel("time since the shaking started (s)")
     ax.set_ylabel(r"$\Delta\langle\phi\rangle/\phi_0$ (%)")
-    ax.set_title("scene A from the papers' packing (φ0 0.434), seed 1")
+    ax.set_title("scene A from the papers' packing (φ0 0.434)")
+    ax.set_ylim(top=max(ax.get_ylim()[1], 120 * rigid))
     ax.legend(fontsize="x-small")
     fig.savefig(path, dpi=90)
     return True
