@@ -122,7 +122,9 @@ def long_rows(
     return rows
 
 
-def extrapolated_crossing(final: float | None, rate: float | None, t_end: float, level: float):
+def extrapolated_crossing(
+    final: float | None, rate: float | None, t_end: float, level: float
+) -> float | None:
     """When a curve that ends at `final` (at `t_end`) and rises at `rate` (1/s) would reach
     `level` if it kept that rate; None when it is not rising."""
     if final is None or rate is None or rate <= 0:
