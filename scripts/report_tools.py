@@ -8,6 +8,7 @@ script's folder is).
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import subprocess
 import sys
@@ -42,6 +43,18 @@ def table(header: list[str], rows: list[list[str]]) -> list[str]:
     """A Markdown table."""
     lines = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
     return lines + ["| " + " | ".join(r) + " |" for r in rows]
+
+
+def select(cases: list[Any], **match: Any) -> list[Any]:
+    """Cases (anything with a `settings` dict) whose settings match every given key (floats
+    within 1e-9 relative)."""
+
+    def same(a: Any, b: Any) -> bool:
+        if isinstance(a, float) and isinstance(b, float):
+            return math.isclose(a, b, rel_tol=1e-9)
+        return a == b
+
+    return [c for c in cases if all(same(c.settings.get(k), v) for k, v in match.items())]
 
 
 def figure(nrows: int, height: float, width: float = 8.0, ncols: int = 1):

@@ -83,8 +83,8 @@ FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory (issue 11)
 BALANCE_TOLERANCE = 0.25  # Δφ against Δφ_balance (issue 11)
 DRAINED_TOLERANCE = 0.10  # drained-relation slope within 1 ± this
 NOT_RUN = "not run"
-# `analyze`'s numbers that the reserve and long sections show, kept with a case's metrics
-ANALYSIS_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "max_pressure_ratio")
+# `analyze`'s numbers that the 10 s section shows, kept with a case's metrics
+ANALYSIS_KEYS = ("front_velocity_ratio", "max_pressure_ratio")
 KEPT_JSON = "scene_a_cases.json"  # the measured cases, beside the report (read_kept)
 KEPT = "kept"
 KEPT_POINTS = 301  # a kept time series is thinned to at most this many samples
@@ -267,9 +267,11 @@ def kept_result(res: CaseResult, entry: dict[str, Any]) -> CaseResult:
     return res
 
 
-def superseded(entry: dict[str, Any], sweep: str) -> bool:
-    """A kept full-stiffness entry without a recorded revision: run before the spring fix."""
-    return sweep == "threshold_kn1" and "source_revision" not in (entry.get("metrics") or {})
+def superseded(metrics: dict[str, Any], sweep: str) -> bool:
+    """A full-stiffness case (its file's or its kept entry's metrics) that records no source
+    revision: written before a2a2928, so run before the spring fix."""
+    revision = metrics.get("source_revision", NOT_RECORDED)
+    return sweep == "threshold_kn1" and revision == NOT_RECORDED
 
 
 def pre_fix_group(kept: dict[str, dict[str, Any]]) -> list[CaseResult]:
@@ -279,7 +281,7 @@ def pre_fix_group(kept: dict[str, dict[str, Any]]) -> list[CaseResult]:
     entries = {k.split("/", 1)[1]: v for k, v in kept.items() if k.startswith(PRE_FIX + "/")}
     for key, entry in kept.items():
         sweep, case_id = key.split("/", 1)
-        if superseded(entry, sweep):
+        if superseded(entry.get("metrics") or {}, sweep):
             entries.setdefault(case_id, entry)
     return [
         kept_result(CaseResult(PRE_FIX, case_id, Path(f"{PRE_FIX}/{case_id}.nc"), {}), entry)
@@ -334,12 +336,12 @@ def collect(
                     pass
                 changed = [k for k, v in settings.items() if res.settings.get(k) != v]
                 res.metrics["differs"] = ", ".join(changed)
-                if name == "threshold_kn1" and res.metrics["source_revision"] == NOT_RECORDED:
-                    res.status = (  # written before a2a2928: by the code before the fix
+                if superseded(res.metrics, name):
+                    res.status = (
                         "superseded (the file records no source revision: written before "
                         "a2a2928, so before the tangential-spring fix)"
                     )
-            elif _key(res) in kept and superseded(kept[_key(res)], name):
+            elif _key(res) in kept and superseded(kept[_key(res)].get("metrics") or {}, name):
                 res.status = (
                     f"superseded (ran at {UNRECORDED_REVISION[name]}, before the "
                     f"tangential-spring fix; kept as {PRE_FIX}/{case.id})"
@@ -385,17 +387,7 @@ def fmt_stats(stats: tuple, spec: str = ".3g", scale: float = 1.0, total: int = 
     return text + (f" ({n} of {total})" if n < total else "")
 
 
-def select(cases: list[CaseResult], **match: Any) -> list[CaseResult]:
-    """Cases whose settings match every given key (floats within 1e-9 relative)."""
-
-    def same(a: Any, b: Any) -> bool:
-        if isinstance(a, float) and isinstance(b, float):
-            return math.isclose(a, b, rel_tol=1e-9)
-        return a == b
-
-    return [c for c in cases if all(same(c.settings.get(k), v) for k, v in match.items())]
-
-
+select = report_tools.select
 table = report_tools.table
 
 

@@ -14,7 +14,6 @@ of shaking; `analyze`'s "front_velocity_ratio" and "max_pressure_ratio"), and
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -62,15 +61,13 @@ def crossing_time(series: dict[str, np.ndarray], level: float, window: float) ->
     return None if hit.size == 0 else float(time[hit[0] + n - 1])
 
 
-def _same(c: Any, other: Any) -> bool:
-    """The same mode, Γ, amplitude and κ0 (the seed and the softening aside)."""
-    a, b = c.settings, other.settings
-    if a.get("mode") != b.get("mode"):
-        return False
-    return all(
-        math.isclose(a.get(k, math.nan), b.get(k, math.nan), rel_tol=1e-9)
-        for k in ("gamma", "amplitude", "kappa0")
-    )
+SAME_CASE = ("mode", "gamma", "amplitude", "kappa0")  # a counterpart differs in seed, softening
+
+
+def counterparts(c: Any, kn1: Sequence[Any]) -> list[Any]:
+    """The full-stiffness cases that ran with `c`'s mode, Γ, amplitude and κ0 (any seed)."""
+    done = [k for k in kn1 if k.ok]
+    return report_tools.select(done, **{key: c.settings.get(key) for key in SAME_CASE})
 
 
 def _fmt(value: float | None, spec: str = ".3g", scale: float = 1.0) -> str:
@@ -89,8 +86,8 @@ def long_rows(
         if not c.ok:
             continue
         mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
-        stiff = [k for k in kn1 if k.ok and _same(k, c)]
-        paired = next((k for k in stiff if k.settings.get("seed") == seed), None)
+        stiff = counterparts(c, kn1)
+        paired = next(iter(report_tools.select(stiff, seed=seed)), None)
         _, spread, _ = seed_stats([k.get("relative") for k in stiff])
         at3 = value_at(c.series, PAIRED_TIME, window)
         final = c.get("relative")
@@ -238,8 +235,7 @@ def long_figure(long: Sequence[Any], kn1: Sequence[Any], rigid: float, path: Pat
         mode, gamma, seed = (c.settings.get(k) for k in ("mode", "gamma", "seed"))
         label = f"{mode}, Γ = {gamma:.2f}, seed {seed}, softening {c.settings.get('softening'):g}"
         ax.plot(c.series["time"], 100 * c.series["relative"], color=color, label=label)
-        paired = [k for k in kn1 if k.ok and _same(k, c) and k.settings.get("seed") == seed]
-        for k in paired:
+        for k in report_tools.select(counterparts(c, kn1), seed=seed):
             stiff = f"{mode}, Γ = {gamma:.2f}, seed {seed}, papers' stiffness (3 s)"
             ax.plot(k.series["time"], 100 * k.series["relative"], color=color, ls="--", lw=1.0,
                     label=stiff)  # fmt: skip

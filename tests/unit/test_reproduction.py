@@ -608,3 +608,12 @@ def test_the_front_section_reads_the_reserve_run_not_the_long_one_of_the_same_na
     assert float(front_ds["time"][-1]) == pytest.approx(10.0, abs=0.05)
     long_run = next(c for c in groups["long"] if c.id == "dpp_g250_s1")
     assert long_run.ok and long_run.analysis is not None
+
+
+def test_files_and_kept_entries_are_superseded_by_one_rule():
+    """No revision, or the file's 'not recorded': before the fix, whether read from a file
+    or from a kept entry; only the full-stiffness study is affected."""
+    assert repro.superseded({}, "threshold_kn1")
+    assert repro.superseded({"source_revision": repro.NOT_RECORDED}, "threshold_kn1")
+    assert not repro.superseded({"source_revision": "abc1234"}, "threshold_kn1")
+    assert not repro.superseded({}, "threshold")
