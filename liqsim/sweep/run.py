@@ -16,7 +16,22 @@ from liqsim.sweep.local_backend import LocalBackend, plan_workers
 from liqsim.sweep.results import config_differences, is_complete, result_state
 from liqsim.sweep.shared_packing import is_cached, packing_gate, prepare_shared_packing
 from liqsim.sweep.spec import Case, Sweep, SweepResult, load_sweep
-from liqsim.sweep.summary import SummaryWriter, summary_row
+from liqsim.sweep.summary import SummaryWriter, read_summary, summary_row
+
+
+def _warn_dropped_rows(sweep: Sweep, by_id: dict[str, Case], say: Callable[[str], None]) -> None:
+    """Warn when the existing `summary.csv` lists cases this spec does not name.
+
+    The summary is rewritten for this spec's cases, so such rows leave it; their result files
+    stay where they are (another spec sharing the out_dir, or a case removed from this one).
+    """
+    dropped = [i for i in read_summary(sweep.summary_path) if i not in by_id]
+    if dropped:
+        shown = ", ".join(dropped[:5]) + (", ..." if len(dropped) > 5 else "")
+        say(
+            f"warning: {sweep.summary_path} lists {len(dropped)} case(s) this sweep does not "
+            f"name ({shown}); the new summary leaves them out, their result files are kept"
+        )
 
 
 def run_sweep(
@@ -82,6 +97,7 @@ def run_sweep(
             result.skipped.append(case.id)
             say(f"{case.id}: {case.result.name} is complete, skipped")
     todo = [c for c in sweep.cases if c.id not in outcomes]
+    _warn_dropped_rows(sweep, by_id, say)
     ready: set[str] = set()
     rows: list[dict[str, str]] = []
     writer = SummaryWriter(sweep.summary_path, sweep.columns)

@@ -87,6 +87,20 @@ def test_resume_rewrites_nothing(local_sweep):
     assert _rows(runs / "summary.csv") == rows_before
 
 
+def test_another_spec_on_the_same_out_dir_warns_and_keeps_files(local_sweep):
+    # a second spec naming only "low" shares the out_dir: its summary leaves "high" out, and
+    # says so, while high.nc stays (runs after the test above, which reads the 2-row summary)
+    runs = local_sweep.parent / "runs"
+    other = _write_sweep(
+        local_sweep.parent, {"low": {"shaking.0.amplitude": 2.0e-3}}, name="other.yaml"
+    )
+    res = CliRunner().invoke(app, ["sweep", str(other), "--resume"])
+    assert res.exit_code == 0, res.output
+    assert "lists 1 case(s) this sweep does not name (high)" in " ".join(res.output.split())
+    assert [r["id"] for r in _rows(runs / "summary.csv")] == ["low"]
+    assert (runs / "high.nc").is_file()
+
+
 def test_bad_override_is_reported_and_others_run(tmp_path):
     path = _write_sweep(
         tmp_path, {"good": {"shaking.0.frequency": 3.8}, "typo": {"contact.knn": 1.0e5}}
