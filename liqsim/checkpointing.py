@@ -202,7 +202,10 @@ class CheckpointMixin:
         self.front_stop = None
         if sched["front_stop"] is not None:
             self.front_stop = FrontStop.from_state(sched["front_stop"])
+        fingerprint = self.attrs["packing_fingerprint"]  # of the checkpoint's initial state
         self.attrs = json.loads(ckpt["result_attrs"])
+        # a checkpoint from before the attribute lacks it
+        self.attrs.setdefault("packing_fingerprint", fingerprint)
         # a run resumed under other code says so (files from before the attribute lack it)
         self.attrs["source_revision"] = resumed_revision(
             str(self.attrs.get("source_revision", UNKNOWN)), source_revision()

@@ -150,7 +150,7 @@ def prepare(
     write_packing(output, state, info, preparation_spec(spec))
     typer.echo(
         f"{output}: {info['n_grains']} grains, porosity {info['porosity']:.4f}, "
-        f"surface height {info['surface_height']:.4f} m"
+        f"surface height {info['surface_height']:.4f} m, fingerprint {state.fingerprint()}"
     )
     if "phi0_sublayers" not in info:
         typer.echo("  (a packing from before preparation protocol 2: no interior statistics)")

@@ -140,6 +140,7 @@ class Simulation(CheckpointMixin):
         self.initial_state = {
             k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in state.to_dict().items()
         }
+        fingerprint = state.fingerprint()  # before the model (and the fill) move the grains
         self.model = Model(spec, state)
         if self.model.mode != "dry":
             fill_fluid(self.model, spec)
@@ -187,6 +188,8 @@ class Simulation(CheckpointMixin):
             "packing": str(self.packing_path),
             # the code that prepared that packing (a cached one may predate this run's code)
             "packing_source_revision": packing_rev,
+            # which packing, bit for bit (a seed's packing differs between hosts and codes)
+            "packing_fingerprint": fingerprint,
             # NaN for a packing file made before the preparation recorded it
             "prep_gamma_max": float(info.get("prep_gamma_max", math.nan)),
             "threads": numba.get_num_threads(),

@@ -57,6 +57,28 @@ def select(cases: list[Any], **match: Any) -> list[Any]:
     return [c for c in cases if all(same(c.settings.get(k), v) for k, v in match.items())]
 
 
+# Two runs from one packing start within this of each other in φ0 (the report's interior
+# mean at the first sample), softened to 1e-1 or 1e-2 or not: measured on scene A seed 1,
+# 0.432109 / 0.432134 / 0.432138 at 1e-2 / 1e-1 / 1 (2.9e-5 apart). Another realisation of a
+# seed (another host's round-off) differed by 1.6e-4 to 4.7e-4 (seeds 1-3), and mostly in
+# its grain count too. A softening of 1e-3 moves φ0 by 2.2e-4 from the same packing, so for
+# it only the fingerprint tells.
+SAME_PACKING_PHI0 = 1.0e-4
+
+
+def same_packing(a: dict[str, Any], b: dict[str, Any]) -> bool | None:
+    """Whether two runs (their metrics) started from one packing: by `packing_fingerprint`
+    where both files record it, else by the same grain count and a φ0 within
+    SAME_PACKING_PHI0; None when neither can be told."""
+    fa, fb = a.get("packing_fingerprint"), b.get("packing_fingerprint")
+    if isinstance(fa, str) and isinstance(fb, str) and len(fa) == len(fb) == 16:
+        return fa == fb
+    na, nb, pa, pb = a.get("n_grains"), b.get("n_grains"), a.get("phi0"), b.get("phi0")
+    if None in (na, nb, pa, pb):
+        return None
+    return na == nb and abs(pa - pb) <= SAME_PACKING_PHI0
+
+
 def figure(nrows: int, height: float, width: float = 8.0, ncols: int = 1):
     """A figure of nrows x ncols axes (each row `height` inches) on the Agg canvas."""
     fig = Figure(figsize=(width, height * nrows), layout="constrained")

@@ -190,6 +190,7 @@ def measure(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
         "simulated": float(rec.time[-1] - rec.time[0]),
         "version": str(ds.attrs.get("liqsim_version", "?")),
         "source_revision": str(ds.attrs.get("source_revision", NOT_RECORDED)),
+        "packing_fingerprint": str(ds.attrs.get("packing_fingerprint", NOT_RECORDED)),
         "h0": float(rec.surface_height[0]),
         "width": float(rec.config.get("layer", {}).get("width", math.nan)),
         "height": float(rec.config.get("layer", {}).get("height", math.nan)),
@@ -649,13 +650,20 @@ def spring_fix_lines(
     ]
 
 
+def _packing_text(c: CaseResult) -> str:
+    grains, phi0 = c.get("n_grains"), c.get("phi0")
+    return f"{fmt(grains, '.0f')} grains, φ0 {fmt(phi0, '.5f')}"
+
+
 def paired_softening_lines(threshold: list[CaseResult], kn1: list[CaseResult]) -> list[str]:
-    """1e-2 against the papers' stiffness seed by seed: each seed's two runs share their
-    packing, so the mean of the paired differences is the softening's effect and their
-    spread its uncertainty; the effect counts as below the seed spread when |mean paired
-    difference| < the seed spread at 1e-2 (the softened study's own scatter)."""
+    """1e-2 against the papers' stiffness seed by seed, where a seed's two runs start from
+    one packing (report_tools.same_packing): the mean of the paired differences is then the
+    softening's effect and their spread its uncertainty; the effect counts as below the
+    seed spread when |mean paired difference| < the seed spread at 1e-2 (the softened
+    study's own scatter). A seed whose two runs start from two realisations is not paired."""
     rows: list[list[str]] = []
     verdicts: list[tuple[str, bool | None]] = []
+    unpaired: dict[str, str] = {}
     for mode in MODES:
         for g in (0.10, 0.25):
             by_seed = [
@@ -663,11 +671,21 @@ def paired_softening_lines(threshold: list[CaseResult], kn1: list[CaseResult]) -
                 for group in (threshold, kn1)
             ]
             soft, full = by_seed
+            shared = []
+            for k in sorted(set(soft) & set(full), key=str):
+                if not (soft[k].ok and full[k].ok):
+                    continue
+                if report_tools.same_packing(soft[k].metrics, full[k].metrics):
+                    shared.append(k)
+                else:
+                    unpaired[f"{mode} Γ = {gamma_label(g)} seed {k}"] = (
+                        f"{_packing_text(full[k])} against {_packing_text(soft[k])}"
+                    )
             oks: list[bool | None] = []
             for key, spec, scale in (("relative", ".3g", 100.0), ("transmission", ".3f", 1.0)):
                 pairs = [
                     (full[k].get(key), soft[k].get(key))
-                    for k in sorted(set(soft) & set(full), key=str)
+                    for k in shared
                     if full[k].get(key) is not None and soft[k].get(key) is not None
                 ]
                 spread = seed_stats([c.get(key) for c in soft.values()])[1]
@@ -692,14 +710,27 @@ def paired_softening_lines(threshold: list[CaseResult], kn1: list[CaseResult]) -
     parts = "; ".join(
         f"{label}: {'incomplete' if ok is None else _pass_word(ok)}" for label, ok in verdicts
     )
-    return [
+    lines = [
         "Over the seeds run at both stiffnesses (`configs/sweep_scene_a_threshold_kn1.yaml` "
-        "against the study at 1e-2; each seed's two runs start from the same packing):",
+        "against the study at 1e-2), paired where a seed's two runs start from one packing "
+        "(the same `packing_fingerprint`; for files without one, the same grain count and φ0 "
+        f"within {report_tools.SAME_PACKING_PHI0:g}):",
         "",
         *table(header, rows),
         "",
         f"**Verdict on softening 1e-2, seed-paired: {summary}** ({parts}).",
     ]
+    if unpaired:
+        lines += [
+            "",
+            f"Not paired, {len(unpaired)} seed(s): the two stiffnesses started from two "
+            "realisations of the seed (the packing cache key names the seed, not the packing; "
+            "another host's round-off prepares another one), so their difference holds a "
+            "seed's change besides the softening's: "
+            + "; ".join(f"{k} ({v})" for k, v in unpaired.items())
+            + ".",
+        ]
+    return lines
 
 
 def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) -> list[str]:
@@ -708,6 +739,7 @@ def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) 
     (over seeds 1-3 at 1e-2, the only softening run with three seeds)."""
     rows: list[list[str]] = []
     verdicts: dict[str, list[tuple[str, bool | None]]] = {"1e-2": [], "1e-1": []}
+    apart: list[str] = []  # comparisons whose two runs started from two packings
     for mode in MODES:
         for g in (0.10, 0.25):
             seeds = select(main_cases(threshold), mode=mode, gamma=g)
@@ -716,6 +748,13 @@ def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) 
             tenth = select(stiffness, mode=mode, gamma=g, softening=1.0e-1)
             soft = select(stiffness, mode=mode, gamma=g, softening=1.0e-3)
             passes: dict[str, list[bool | None]] = {"1e-2": [], "1e-1": []}
+            for level, runs in (("1e-2", mid), ("1e-1", tenth)):
+                if full and runs and full[0].ok and runs[0].ok:
+                    if not report_tools.same_packing(full[0].metrics, runs[0].metrics):
+                        apart.append(
+                            f"{mode} Γ = {gamma_label(g)}, softening 1 ({_packing_text(full[0])}) "
+                            f"against {level} ({_packing_text(runs[0])})"
+                        )
             for key, spec, scale in (("relative", ".3g", 100.0), ("transmission", ".3f", 1.0)):
                 a, t, b, c = (
                     runs[0].get(key) if runs else None for runs in (full, tenth, mid, soft)
@@ -743,6 +782,15 @@ def softening_section(threshold: list[CaseResult], stiffness: list[CaseResult]) 
         summary = "incomplete (some runs missing)" if overall is None else _pass_word(overall)
         parts = "; ".join(f"{label}: {_pass_word(ok)}" for label, ok in cells)
         lines += ["", f"**Verdict on softening {level}: {summary}** ({parts})."]
+    if apart:
+        lines += [
+            "",
+            "Not one packing, so these comparisons hold a seed's change besides the "
+            "softening's (report_tools.same_packing; a realisation alone moves a number by "
+            "about the seed spread, so a failure there is not shown to be the softening's): "
+            + "; ".join(apart)
+            + ".",
+        ]
     return lines
 
 

@@ -74,6 +74,14 @@ def _fmt(value: float | None, spec: str = ".3g", scale: float = 1.0) -> str:
     return report_tools.fmt(value, spec, scale, "—")
 
 
+def _packing_words(same: bool | None) -> str:
+    return {
+        True: "from the same packing",
+        False: "from another realisation of the seed (its difference holds a seed's change)",
+        None: "(same packing not known)",
+    }[same]
+
+
 def long_rows(
     long: Sequence[Any], kn1: Sequence[Any], rigid: float, window: float, expected: Any
 ) -> list[dict[str, Any]]:
@@ -103,6 +111,9 @@ def long_rows(
                 "duration": duration,
                 "at3": at3,
                 "stiff3": None if paired is None else paired.get("relative"),
+                "same_packing": None
+                if paired is None
+                else report_tools.same_packing(c.metrics, paired.metrics),
                 "spread": spread,
                 "n_stiff": len(stiff),
                 "final": final,
@@ -186,7 +197,8 @@ def long_section(
         lines.append(
             f"- {r['case']}: its first {PAIRED_TIME:g} s compact {100 * r['at3']:.3f}% at "
             f"softening {r['softening']:g} against {100 * r['stiff3']:.3f}% at the papers' "
-            f"stiffness from the same packing ({100 * diff:+.3f} points; the full-stiffness "
+            f"stiffness {_packing_words(r['same_packing'])} ({100 * diff:+.3f} points; the "
+            "full-stiffness "
             f"seed spread is {100 * r['spread']:.3f}): "
             + ("within the spread." if within else
                f"beyond the spread, so at softening {r['softening']:g} this number is not shown "

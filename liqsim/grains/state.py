@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, field, fields
 
@@ -60,6 +61,20 @@ class GrainState:
         self.inv_inertia[: self.n_mobile] = 1.0 / (
             0.4 * self.mass[: self.n_mobile] * self.r[: self.n_mobile] ** 2
         )
+
+    def fingerprint(self) -> str:
+        """A short hash of the grains' radii and positions and the layer's width.
+
+        Two states with one fingerprint are one packing, bit for bit. A seed does not name
+        its packing: another CPU's round-off (numba compiles for the host) or other code
+        prepares another realisation under the same seed and packing cache key, so runs are
+        paired as "the same packing" by this, not by their seed.
+        """
+        h = hashlib.sha256()
+        h.update(np.asarray([self.n_mobile, self.width], dtype=np.float64).tobytes())
+        for a in (self.r, self.x, self.z):
+            h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+        return h.hexdigest()[:16]
 
     @property
     def n_total(self) -> int:

@@ -21,7 +21,7 @@ from conftest import tiny_spec_dict
 from liqsim import __version__
 from liqsim.config import build_spec
 from liqsim.errors import LiqsimError
-from liqsim.output.packing_io import packing_revision
+from liqsim.output.packing_io import packing_revision, read_packing
 from liqsim.output.variables import VARIABLES
 from liqsim.provenance import source_revision
 from liqsim.simulation import Callback, Interrupted, Simulation
@@ -130,6 +130,8 @@ def test_same_spec_same_result_and_versions_recorded(straight, tmp_path):
     # the packing came from this session's cache, prepared by this source
     assert attrs["packing_source_revision"] == packing_revision(attrs["packing"])
     assert attrs["packing_source_revision"] == source_revision()
+    # and it is the cached packing, bit for bit
+    assert attrs["packing_fingerprint"] == read_packing(attrs["packing"])[0].fingerprint()
     assert attrs["numba_version"] == numba.__version__
     assert attrs["numpy_version"] == np.__version__
     assert attrs["scipy_version"] == scipy.__version__

@@ -18,6 +18,7 @@ from liqsim.cli import app
 from liqsim.config import build_spec
 from liqsim.config.fidelity import PRESETS
 from liqsim.output.contract import contract_problems
+from liqsim.output.packing_io import read_packing
 
 
 @pytest.fixture(scope="module")
@@ -106,12 +107,16 @@ def test_prepare_command_writes_packing(tmp_path):
     assert "largest Gamma during preparation 0.042" in res.output
     with h5py.File(pk) as f:
         assert f.attrs["prep_gamma_max"] == pytest.approx(0.042, rel=1e-12)
+    # the printed fingerprint is the written packing's
+    assert f"fingerprint {read_packing(pk)[0].fingerprint()}" in res.output
     # a run from the explicit packing
     out = tmp_path / "from_pack.nc"
     res = CliRunner().invoke(app, ["run", str(cfg), "-o", str(out), "--quiet",
                                    "--set", f"layer.packing={pk}"])  # fmt: skip
     assert res.exit_code == 0, res.output
     assert xr.open_dataset(out).attrs["packing"] == str(pk)
+    # and the run records it: it started from that packing
+    assert xr.open_dataset(out).attrs["packing_fingerprint"] == read_packing(pk)[0].fingerprint()
 
 
 def test_the_result_records_the_preset_and_its_knobs(tiny_result, tmp_path):

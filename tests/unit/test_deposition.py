@@ -58,6 +58,24 @@ def test_preparation_is_deterministic_for_a_seed(prepared):
     other = build_spec(tiny_spec_dict(layer=LAYER, fluid={"mode": "dry"}, seed=2))
     s3, _ = prepare_packing(other)
     assert s3.x.shape != s1.x.shape or not np.array_equal(s3.x, s1.x)
+    # the fingerprint names the packing: equal for the two preparations, not for the seed
+    assert s1.fingerprint() == s2.fingerprint() != s3.fingerprint()
+
+
+def test_the_fingerprint_changes_with_one_grain_and_survives_a_round_trip(prepared, tmp_path):
+    """One ulp on one grain's height is another packing; a written and read packing is not."""
+    from liqsim.grains.state import GrainState
+    from liqsim.output.packing_io import read_packing, write_packing
+
+    _, (state, info), _ = prepared
+    write_packing(tmp_path / "p.h5", state, info)
+    again, _ = read_packing(tmp_path / "p.h5")
+    assert again.fingerprint() == state.fingerprint()
+    moved = GrainState.from_dict(state.to_dict())
+    moved.z = moved.z.copy()
+    moved.z[7] = np.nextafter(moved.z[7], np.inf)
+    assert moved.fingerprint() != state.fingerprint()
+    assert len(state.fingerprint()) == 16 and int(state.fingerprint(), 16) >= 0
 
 
 def test_reported_statistics_match_independent_counts(prepared):

@@ -493,12 +493,13 @@ def test_the_profile_section_tells_slip_from_yielding():
 
 
 def test_the_seed_paired_softening_check_compares_mean_differences_with_the_spread():
-    def run(sweep, mode, gamma, seed, relative, transmission):
+    def run(sweep, mode, gamma, seed, relative, transmission, packing=None):
         c = repro.CaseResult(sweep, f"{mode}_{gamma}_{seed}", Path("x.nc"),
                              {"mode": mode, "gamma": gamma, "seed": seed, "amplitude": 4.31e-4,
                               "kappa0": 6.1e-11})  # fmt: skip
         c.status = "ok"
-        c.metrics = {"relative": relative, "transmission": transmission}
+        c.metrics = {"relative": relative, "transmission": transmission,
+                     "packing_fingerprint": packing or f"{seed:016x}"}  # fmt: skip
         return c
 
     soft = [run("threshold", "hpp", 0.25, s, r, t)
@@ -516,6 +517,29 @@ def test_the_seed_paired_softening_check_compares_mean_differences_with_the_spre
     one = "| hpp | 0.25 | transmission | 1 | 0.700 | 0.740 | +0.040 ± — | 0.010 | needs ≥ 2 seeds |"
     assert one in text
     assert "hpp Γ = 0.25: incomplete" in text
+    assert "Not paired" not in text
+    # a seed whose full-stiffness run started from another realisation is not paired
+    other = [*full[:2], run("threshold_kn1", "hpp", 0.25, 3, 0.0030, 0.71, "f" * 16)]
+    text = "\n".join(repro.paired_softening_lines(soft, other))
+    assert "| hpp | 0.25 | transmission | 2 | 0.700 | 0.735 | +0.035 ± 0.007 | 0.010 | no |" in text
+    assert "Not paired, 1 seed(s)" in text and "hpp Γ = 0.25 seed 3" in text
+
+
+def test_same_packing_by_fingerprint_else_by_grain_count_and_phi0():
+    import report_tools
+
+    a = {"packing_fingerprint": "0123456789abcdef", "n_grains": 2275.0, "phi0": 0.432479}
+    assert report_tools.same_packing(a, dict(a))
+    # a fingerprint outranks a coincidence of grain count and φ0
+    assert not report_tools.same_packing(a, {**a, "packing_fingerprint": "f" * 16})
+    old = {"packing_fingerprint": "not recorded", "n_grains": 2275.0, "phi0": 0.432479}
+    # scene A seed 1 at softening 1e-1 and 1 from one packing: 4e-6 apart
+    assert report_tools.same_packing(old, {**old, "phi0": 0.432475})
+    # two realisations of seed 2 (same grain count, 1.9e-4 apart) and of seed 1 (2276 grains)
+    seed2 = {"n_grains": 2270.0, "phi0": 0.432432}
+    assert not report_tools.same_packing(seed2, {**seed2, "phi0": 0.432622})
+    assert not report_tools.same_packing(old, {**old, "n_grains": 2276.0})
+    assert report_tools.same_packing(old, {"phi0": 0.432479}) is None
 
 
 def test_the_spring_fix_check_compares_the_paired_difference_with_the_seed_spread():

@@ -29,7 +29,8 @@ def _case(mode, gamma, series, sweep="long", softening=0.1, seed=1, amplitude=4.
                           "duration": float(series["time"][-1])})  # fmt: skip
     c.status, c.series = "ok", series
     t_end = float(series["time"][-1])
-    c.metrics = {"relative": long.value_at(series, t_end, WINDOW)}
+    c.metrics = {"relative": long.value_at(series, t_end, WINDOW),
+                 "packing_fingerprint": f"{seed:016x}"}  # fmt: skip
     return c
 
 
@@ -68,6 +69,7 @@ def test_the_section_gives_the_verdict_over_10_s_and_the_paired_softening_check(
     # the 3 s window mean sits at 2.875 s: seed 1 differs by 0.00015/s x 2.875 s = 0.043
     # points, the spread is 0.029: beyond it
     assert "hpp_g0.25_s1: its first 3 s" in text and "beyond the spread" in text
+    assert "stiffness from the same packing" in text and "another realisation" not in text
     assert "(+14% of it)" in text and "| 0.10 | 0.1 | 10 |" in text
     assert "not in the run (late rate ≈ 0)" in text
     assert "still compacts at 0.125%/s, while at Γ = 0.10 the compaction has stopped" in text
