@@ -87,7 +87,10 @@ NOT_RUN = "not run"
 ANALYSIS_KEYS = ("front_velocity_ratio", "max_pressure_ratio")
 KEPT_JSON = "scene_a_cases.json"  # the measured cases, beside the report (read_kept)
 KEPT = "kept"
-KEPT_POINTS = 301  # a kept time series is thinned to at most this many samples
+# a kept time series is thinned to at most this many samples: 10 s at the study's 0.02 s
+# sampling is kept whole, so the 10 s section reads the same numbers from a kept entry as
+# from its file (entries written before 2026-12-24 were thinned to 301)
+KEPT_POINTS = 601
 FIGURES = (
     "scene_a_threshold.png",
     "scene_a_compaction.png",
@@ -1291,7 +1294,10 @@ def kept_lines(groups: dict[str, list[CaseResult]]) -> list[str]:
         f"**Kept cases** ({len(kept)}; marked in the per-case table): their result files are "
         f"not under this build's runs folder, so their numbers and curves are their entries "
         f"in `{KEPT_JSON}` beside this report, written when the files were measured (the "
-        f"curves thinned to {KEPT_POINTS} samples). `liqsim sweep --resume` runs such a case "
+        f"curves thinned to {KEPT_POINTS} samples, those written before 2026-12-24 to 301: "
+        "the 10 s section reads its numbers from the curves, so from an entry of a thinned "
+        "10 s curve they can differ in their last digit from the file's). "
+        "`liqsim sweep --resume` runs such a case "
         f"again (its file is missing), and the new file then replaces the entry: "
         f"{', '.join(kept)}.",
     ]
