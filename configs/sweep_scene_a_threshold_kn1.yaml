@@ -12,8 +12,9 @@
 # that commit first (`git worktree add ../pre-fix 5aa5f61`, then `liqsim prepare` there with
 # `--set seed=N`); on 2026-12-24 that gave seed 1 again but seeds 2 and 3 as other
 # realisations (docs/packing.md), from which the cases run since then start (the report tells
-# packings apart by `packing_fingerprint`, grain count and φ0). Cases run before the tangential-spring fix are superseded (the report's
-# threshold_kn1_prefix; configs/sweep_scene_a_springfix.yaml measures what the fix changes).
+# packings apart by `packing_fingerprint`, grain count and φ0). Cases run before the
+# tangential-spring fix are superseded (the report's threshold_kn1_prefix;
+# configs/sweep_scene_a_springfix.yaml measures what the fix changes).
 # Cost: 29-36 min a case on one thread beside another job (measured 2026-12-24), ~25 h in
 # all; run over several sittings:
 #   liqsim sweep configs/sweep_scene_a_threshold_kn1.yaml --workers 1 --resume
