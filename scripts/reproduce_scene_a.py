@@ -1171,23 +1171,31 @@ def _save(fig: Figure, path: Path) -> None:
     fig.savefig(path, dpi=90)
 
 
-def threshold_figure(cases: list[CaseResult], path: Path) -> bool:
-    """Δ⟨φ⟩/φ0 and the transmission ratio against Γ, both modes; False when nothing ran."""
-    base = main_cases(cases)
-    if not any(c.ok for c in base):
+def threshold_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -> bool:
+    """Δ⟨φ⟩/φ0 and the transmission ratio against Γ, both modes, at the papers' stiffness
+    (solid) and at the study's softening (dashed); False when neither study ran."""
+    studies = [  # label suffix, cases, line style, Γ offset (so that error bars do not hide)
+        ("softening 1", main_cases(kn1), "-", 0.0),
+        ("softening 1e-2", main_cases(thr), "--", 0.002),
+    ]
+    studies = [s for s in studies if any(c.ok for c in s[1])]
+    if not studies:
         return False
     fig, axes = _figure(1, 4.0, width=10.0, ncols=2)
-    for mode, color in zip(MODES, ("tab:blue", "tab:red"), strict=True):
-        for ax, key, scale in ((axes[0], "relative", 100.0), (axes[1], "transmission", 1.0)):
-            pts = []
-            for g in GAMMAS:
-                m, sd, n = seed_stats([c.get(key) for c in select(base, mode=mode, gamma=g)])
-                if m is not None:
-                    pts.append((g, scale * m, scale * (sd or 0.0)))
-            if pts:
-                g, m, sd = np.array(pts).T
-                ax.errorbar(g, m, yerr=sd, marker="o", ms=4, capsize=3, color=color, label=mode)
-    axes[0].axhline(100 * RIGID, color="k", ls="--", lw=0.8, label="rigid below 1%")
+    for suffix, base, ls, shift in studies:
+        for mode, color in zip(MODES, ("tab:blue", "tab:red"), strict=True):
+            for ax, key, scale in ((axes[0], "relative", 100.0), (axes[1], "transmission", 1.0)):
+                pts = []
+                for g in GAMMAS:
+                    m, sd, n = seed_stats([c.get(key) for c in select(base, mode=mode, gamma=g)])
+                    if m is not None:
+                        pts.append((g + shift, scale * m, scale * (sd or 0.0)))
+                if pts:
+                    g, m, sd = np.array(pts).T
+                    alpha = 1.0 if ls == "-" else 0.55
+                    ax.errorbar(g, m, yerr=sd, marker="o", ms=4, capsize=3, color=color, ls=ls,
+                                alpha=alpha, label=f"{mode}, {suffix}")  # fmt: skip
+    axes[0].axhline(100 * RIGID, color="k", ls=":", lw=0.8, label="rigid below 1%")
     axes[0].set_yscale("symlog", linthresh=0.01)
     axes[0].set_ylabel(r"$\Delta\langle\phi\rangle/\phi_0$ after 3 s (%)")
     axes[1].axhline(1.0, color="k", ls=":", lw=0.8)
@@ -1195,9 +1203,9 @@ def threshold_figure(cases: list[CaseResult], path: Path) -> bool:
     axes[1].set_ylabel("transmission: rms $u_{sx}$ top / wall (last 1 s)")
     for ax in axes:
         ax.axvspan(0.055, 0.10, color="0.9", zorder=0)
-        ax.set_xlabel(r"$\Gamma = A\omega^2/g$")
+        ax.set_xlabel(r"$\Gamma = A\omega^2/g$ (softened study shifted +0.002)")
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize="small")
+            ax.legend(fontsize="x-small")
     axes[0].set_title("relative compaction (grey: the paper's rigid range)")
     axes[1].set_title("shear transmission (error bars: seed spread)")
     _save(fig, path)
@@ -1418,7 +1426,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     write_kept(groups, out_dir / KEPT_JSON)
     thr, kn1 = groups["threshold"], groups["threshold_kn1"]
     stiff = groups["stiffness"] + check_runs_at_full_stiffness(kn1)
-    has_thr = threshold_figure(thr, out_dir / FIGURES[0])
+    has_thr = threshold_figure(thr, kn1, out_dir / FIGURES[0])
     has_comp = compaction_figure(thr, out_dir / FIGURES[1])
     has_rate = rate_figure(thr, out_dir / FIGURES[4])
     has_long = scene_a_long.long_figure(groups["long"], kn1, RIGID, out_dir / FIGURES[5])
@@ -1482,7 +1490,14 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
     ]
     if has_thr:
-        lines += [f"![Γ threshold]({FIGURES[0]})", ""]
+        lines += [
+            "The figure draws both tables: solid lines at the papers' stiffness, dashed at the "
+            "study's softening 1e-2 (which the softening check below rejects for these two "
+            "numbers); error bars are the seed spread.",
+            "",
+            f"![Γ threshold]({FIGURES[0]})",
+            "",
+        ]
     if has_comp:
         lines += [f"![compaction against time]({FIGURES[1]})", ""]
     lines += [
