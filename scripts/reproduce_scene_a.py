@@ -813,9 +813,11 @@ def _same_within_spread(a: tuple, b: tuple) -> str:
         return f"ratio {ratio:.3g} (spread needs ≥ 2 seeds each)"
     combined = math.hypot(a[1], b[1])
     same = abs(a[0] - b[0]) <= 2 * combined
-    return f"ratio {ratio:.3g}; |difference| {'≤' if same else '>'} 2 × combined seed spread: " + (
-        "independent ✓" if same else "differs ✗"
-    )
+    text = f"ratio {ratio:.3g}; |difference| {'≤' if same else '>'} 2 × combined seed spread: "
+    if same and min(abs(a[0]) - 2 * a[1], abs(b[0]) - 2 * b[1]) <= 0:
+        # a rate within two spreads of zero would pass against any rate of that spread
+        return text + "inconclusive (a rate within 2 seed spreads of zero; more seeds needed)"
+    return text + ("independent ✓" if same else "differs ✗")
 
 
 def rate_section(threshold: list[CaseResult]) -> list[str]:
@@ -888,15 +890,18 @@ def _limited_by(hpp: tuple, dpp: tuple) -> str | None:
     return "packing"
 
 
-def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> list[str]:
-    """The column's compaction rate over u_szC, hpp beside dpp: what limits it?"""
+def column_section(
+    threshold: list[CaseResult], reserve: list[CaseResult], papers: bool = True
+) -> list[str]:
+    """The column's compaction rate over u_szC, hpp beside dpp: what limits it? `reserve`
+    adds the looser packing's rows (none when empty); `papers` adds the papers' finding."""
     main = main_cases(threshold)
     rows = []
     for g in COLUMN_GAMMAS:
         hpp, dpp = select(main, mode="hpp", gamma=g), select(main, mode="dpp", gamma=g)
         rows.append(_column_row(gamma_label(g), "0.434 (seeds 1–3)", hpp, dpp))
     small = [c for c in reserve if c.settings.get("amplitude") == 4.31e-4]
-    for g in (0.10, 0.25):
+    for g in (0.10, 0.25) if small else ():
         hpp, dpp = select(small, mode="hpp", gamma=g), select(small, mode="dpp", gamma=g)
         phi0 = seed_stats([c.get("phi0") for c in hpp + dpp])[0]
         rows.append(_column_row(gamma_label(g), f"{fmt(phi0, '.3f')} (seed 1)", hpp, dpp))
@@ -941,10 +946,11 @@ def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> li
                 f"{loose_d[0]:.2f} u_szC (single runs, compared within "
                 f"{SINGLE_RUN_MARGIN:.0%}): {says[loose]}; P'/σ0 reaches {loose_p:.2f}."
             )
-    lines.append(
-        "- The papers find the dpp compaction above the threshold drainage-limited: its "
-        "rate set by κ0, not by A, f or Γ (docs/physics.md §5)."
-    )
+    if papers:
+        lines.append(
+            "- The papers find the dpp compaction above the threshold drainage-limited: its "
+            "rate set by κ0, not by A, f or Γ (docs/physics.md §5)."
+        )
     bound = drained_bound(threshold)
     have = stats(main, "hpp", "relative")[0]
     dpp_rel = stats(main, "dpp", "relative")[0]
@@ -1535,6 +1541,13 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "Paper (docs/physics.md §5): in dpp the compaction starts linear in time at a rate set "
         "by κ0, independent of A, f and Γ above the threshold, and rising with κ0.",
         "",
+        f"**At the papers' stiffness** (`{SWEEPS['threshold_kn1']}`; the figure below "
+        "draws the softened study):",
+        "",
+        *rate_section(kn1),
+        "",
+        f"**At the study's softening 1e-2** (`{SWEEPS['threshold']}`):",
+        "",
         *rate_section(thr),
         "",
         *([f"![dpp initial rate and P'/σ0 against Γ]({FIGURES[4]})", ""] if has_rate else []),
@@ -1550,7 +1563,14 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "docs/packing.md applies the same measure to taller and differently prepared "
         "layers.",
         "",
+        f"**At the study's softening 1e-2** (`{SWEEPS['threshold']}`), with the looser "
+        "packing's runs:",
+        "",
         *column_section(thr, groups["reserve"]),
+        "",
+        f"**At the papers' stiffness** (`{SWEEPS['threshold_kn1']}`):",
+        "",
+        *column_section(kn1, [], papers=False),
         "",
         "### Where the shaking is lost",
         "",

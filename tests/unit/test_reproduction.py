@@ -413,6 +413,23 @@ def test_what_limits_the_compaction_follows_the_numbers():
     assert "P'/σ0 reaches 0.98" in text
 
 
+def test_same_within_spread_calls_a_rate_near_zero_inconclusive():
+    # 208 +- 37 against 202 +- 52: both well away from zero, difference inside 2 spreads
+    assert "independent ✓" in repro._same_within_spread((208, 36.5, 3), (202, 51.6, 3))
+    # 41 +- 76 passes the spread test against 202 +- 52, but would pass against zero too
+    text = repro._same_within_spread((41, 76, 3), (202, 51.6, 3))
+    assert "≤ 2 × combined" in text and "inconclusive" in text and "✓" not in text
+    # beyond 2 combined spreads it differs, whatever the sizes
+    assert "differs ✗" in repro._same_within_spread((-1.9, 15.3, 3), (288, 42.7, 3))
+    assert "needs ≥ 2 seeds" in repro._same_within_spread((1.0, None, 1), (1.0, 0.1, 3))
+    # without the looser packing's runs the section has no rows or lines for them
+    thr = [_case("hpp", 0.25, v) for v in (0.46, 0.48, 0.50)]
+    thr += [_case("dpp", 0.25, v, p_mid=0.46) for v in (0.18, 0.27, 0.36)]
+    text = "\n".join(repro.column_section(thr, [], papers=False))
+    assert "seed 1)" not in text and "looser packing" not in text
+    assert "limited by the drainage" in text and "The papers find" not in text
+
+
 def test_the_looser_packings_gamma_010_line_names_the_pore_pressure():
     loose = [_case("hpp", 0.10, 0.35), _case("dpp", 0.10, 0.76, p_mid=0.89)]
     text = "\n".join(repro.column_section([], loose))
