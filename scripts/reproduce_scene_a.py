@@ -1218,21 +1218,26 @@ def threshold_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -
     return True
 
 
-def rate_figure(cases: list[CaseResult], path: Path) -> bool:
-    """dpp: initial rate / u_szC and mid-depth P'/σ0 against Γ; False when no dpp case ran."""
-    dpp = [c for c in select(cases, mode="dpp") if c.ok]
-    if not dpp:
+def rate_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -> bool:
+    """dpp: initial rate / u_szC and mid-depth P'/σ0 against Γ, at the papers' stiffness
+    (solid) and the softened study's main series (dashed); False when no dpp case ran."""
+    dpp = [c for c in select(kn1, mode="dpp") if c.ok]
+    soft = [c for c in select(thr, mode="dpp") if c.ok]
+    if not dpp and not soft:
         return False
     large = [c for c in dpp if c.settings.get("amplitude") == 4.31e-3]
-    series = (  # label, cases, colour, marker, Γ offset (so that points at one Γ do not hide)
-        ("A = 0.431 mm, κ0 = 6.1e-11 m²", main_cases(dpp), "tab:red", "o", 0.0),
-        ("A = 4.31 mm (Γ shifted −0.003)", large, "k", "s", -0.003),
+    series = (  # label, cases, colour, marker, Γ offset (so that points at one Γ do not hide),
+        # line style
+        ("A = 0.431 mm, κ0 = 6.1e-11 m²", main_cases(dpp), "tab:red", "o", 0.0, "-"),
+        ("A = 4.31 mm (Γ shifted −0.003)", large, "k", "s", -0.003, "-"),
         ("κ0 = 3.1e-12 m² (Γ shifted +0.003)", [c for c in dpp if _low_kappa(c)], "tab:blue",
-         "^", 0.003),
+         "^", 0.003, "-"),
+        ("A = 0.431 mm, softening 1e-2 (Γ shifted +0.006)", main_cases(soft), "tab:red", "o",
+         0.006, "--"),
     )  # fmt: skip
     fig, axes = _figure(1, 4.0, width=10.0, ncols=2)
     for ax, key in zip(axes, ("rate_ratio", "p_mid"), strict=True):
-        for label, group, color, marker, shift in series:
+        for label, group, color, marker, shift, style in series:
             pts = []
             for g in sorted({c.settings["gamma"] for c in group}):
                 m, sd, _ = seed_stats([c.get(key) for c in select(group, gamma=g)])
@@ -1241,7 +1246,8 @@ def rate_figure(cases: list[CaseResult], path: Path) -> bool:
             if pts:
                 g, m, sd = np.array(pts).T
                 ax.errorbar(g, m, yerr=sd, marker=marker, ms=5, capsize=3, color=color,
-                            ls="-" if len(pts) > 1 else "none", label=label)  # fmt: skip
+                            ls=style if len(pts) > 1 else "none", label=label,
+                            alpha=1.0 if style == "-" else 0.5)  # fmt: skip
         ax.axhline(1.0, color="k", ls=":", lw=0.8)
         ax.set_xlabel(r"$\Gamma = A\omega^2/g$")
         ax.set_xlim(GAMMAS[0] - 0.01, GAMMAS[-1] + 0.01)
@@ -1434,7 +1440,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     stiff = groups["stiffness"] + check_runs_at_full_stiffness(kn1)
     has_thr = threshold_figure(thr, kn1, out_dir / FIGURES[0])
     has_comp = compaction_figure(thr, out_dir / FIGURES[1])
-    has_rate = rate_figure(thr, out_dir / FIGURES[4])
+    has_rate = rate_figure(thr, kn1, out_dir / FIGURES[4])
     has_long = scene_a_long.long_figure(groups["long"], kn1, RIGID, out_dir / FIGURES[5])
     front = front_section(groups["reserve"], front_ds, out_dir)
     costs, totals = cost_section(groups)
@@ -1541,8 +1547,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "Paper (docs/physics.md §5): in dpp the compaction starts linear in time at a rate set "
         "by κ0, independent of A, f and Γ above the threshold, and rising with κ0.",
         "",
-        f"**At the papers' stiffness** (`{SWEEPS['threshold_kn1']}`; the figure below "
-        "draws the softened study):",
+        f"**At the papers' stiffness** (`{SWEEPS['threshold_kn1']}`; the figure below draws "
+        "it with solid lines, and the softened study's A = 0.431 mm series dashed):",
         "",
         *rate_section(kn1),
         "",
