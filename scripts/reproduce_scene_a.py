@@ -890,11 +890,9 @@ def _limited_by(hpp: tuple, dpp: tuple) -> str | None:
     return "packing"
 
 
-def column_section(
-    threshold: list[CaseResult], reserve: list[CaseResult], papers: bool = True
-) -> list[str]:
+def column_section(threshold: list[CaseResult], reserve: list[CaseResult]) -> list[str]:
     """The column's compaction rate over u_szC, hpp beside dpp: what limits it? `reserve`
-    adds the looser packing's rows (none when empty); `papers` adds the papers' finding."""
+    adds the looser packing's rows (none when empty)."""
     main = main_cases(threshold)
     rows = []
     for g in COLUMN_GAMMAS:
@@ -946,11 +944,6 @@ def column_section(
                 f"{loose_d[0]:.2f} u_szC (single runs, compared within "
                 f"{SINGLE_RUN_MARGIN:.0%}): {says[loose]}; P'/σ0 reaches {loose_p:.2f}."
             )
-    if papers:
-        lines.append(
-            "- The papers find the dpp compaction above the threshold drainage-limited: its "
-            "rate set by κ0, not by A, f or Γ (docs/physics.md §5)."
-        )
     bound = drained_bound(threshold)
     have = stats(main, "hpp", "relative")[0]
     dpp_rel = stats(main, "dpp", "relative")[0]
@@ -1177,6 +1170,9 @@ def _save(fig: Figure, path: Path) -> None:
     fig.savefig(path, dpi=90)
 
 
+SOFTENED_ALPHA = 0.55  # the softened study's dashed series, drawn beside the full-stiffness one
+
+
 def threshold_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -> bool:
     """Δ⟨φ⟩/φ0 and the transmission ratio against Γ, both modes, at the papers' stiffness
     (solid) and at the study's softening (dashed); False when neither study ran."""
@@ -1198,7 +1194,7 @@ def threshold_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -
                         pts.append((g + shift, scale * m, scale * (sd or 0.0)))
                 if pts:
                     g, m, sd = np.array(pts).T
-                    alpha = 1.0 if ls == "-" else 0.55
+                    alpha = 1.0 if ls == "-" else SOFTENED_ALPHA
                     ax.errorbar(g, m, yerr=sd, marker="o", ms=4, capsize=3, color=color, ls=ls,
                                 alpha=alpha, label=f"{mode}, {suffix}")  # fmt: skip
     axes[0].axhline(100 * RIGID, color="k", ls=":", lw=0.8, label="rigid below 1%")
@@ -1247,7 +1243,7 @@ def rate_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -> boo
                 g, m, sd = np.array(pts).T
                 ax.errorbar(g, m, yerr=sd, marker=marker, ms=5, capsize=3, color=color,
                             ls=style if len(pts) > 1 else "none", label=label,
-                            alpha=1.0 if style == "-" else 0.5)  # fmt: skip
+                            alpha=1.0 if style == "-" else SOFTENED_ALPHA)  # fmt: skip
         ax.axhline(1.0, color="k", ls=":", lw=0.8)
         ax.set_xlabel(r"$\Gamma = A\omega^2/g$")
         ax.set_xlim(GAMMAS[0] - 0.01, GAMMAS[-1] + 0.01)
@@ -1576,7 +1572,10 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         f"**At the papers' stiffness** (`{SWEEPS['threshold_kn1']}`):",
         "",
-        *column_section(kn1, [], papers=False),
+        *column_section(kn1, []),
+        "",
+        "The papers find the dpp compaction above the threshold drainage-limited: its rate "
+        "set by κ0, not by A, f or Γ (docs/physics.md §5).",
         "",
         "### Where the shaking is lost",
         "",

@@ -425,7 +425,7 @@ def test_same_within_spread_calls_a_rate_near_zero_inconclusive():
     # without the looser packing's runs the section has no rows or lines for them
     thr = [_case("hpp", 0.25, v) for v in (0.46, 0.48, 0.50)]
     thr += [_case("dpp", 0.25, v, p_mid=0.46) for v in (0.18, 0.27, 0.36)]
-    text = "\n".join(repro.column_section(thr, [], papers=False))
+    text = "\n".join(repro.column_section(thr, []))
     assert "seed 1)" not in text and "looser packing" not in text
     assert "limited by the drainage" in text and "The papers find" not in text
 
