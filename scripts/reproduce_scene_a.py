@@ -1259,35 +1259,46 @@ def rate_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -> boo
     return True
 
 
-def compaction_figure(cases: list[CaseResult], path: Path) -> bool:
-    """Δ⟨φ⟩(t)/φ0 per Γ, mean over the seeds, one panel per mode; False when nothing ran."""
-    base = [c for c in main_cases(cases) if c.ok]
-    if not base:
+def compaction_figure(thr: list[CaseResult], kn1: list[CaseResult], path: Path) -> bool:
+    """Δ⟨φ⟩(t)/φ0 per Γ, mean over the seeds, one panel per mode, at the papers' stiffness
+    (solid) and at the study's softening (dashed); False when neither study ran."""
+    studies = [  # cases, line style
+        ([c for c in main_cases(kn1) if c.ok], "-"),
+        ([c for c in main_cases(thr) if c.ok], "--"),
+    ]
+    studies = [s for s in studies if s[0]]
+    if not studies:
         return False
     fig, axes = _figure(1, 4.0, width=10.0, ncols=2)
     colors = dict(zip(GAMMAS, ("0.6", "tab:purple", "tab:blue", "tab:cyan", "tab:green",
                                "tab:orange", "tab:red"), strict=True))  # fmt: skip
     for ax, mode in zip(axes, MODES, strict=True):
-        for g in GAMMAS:
-            group = select(base, mode=mode, gamma=g)
-            if not group:
-                continue
-            t = group[0].series["time"]
-            curves = [np.interp(t, c.series["time"], c.series["relative"]) for c in group]
-            seeds = f"{len(group)} seed{'s' if len(group) > 1 else ''}"
-            ax.plot(t, 100 * np.mean(curves, axis=0), color=colors[g],
-                    label=f"Γ = {gamma_label(g)} ({seeds})")  # fmt: skip
-        done = [c for c in base if c.settings.get("mode") == mode and c.get("h0") is not None]
+        for base, ls in studies:
+            for g in GAMMAS:
+                group = select(base, mode=mode, gamma=g)
+                if not group:
+                    continue
+                t = group[0].series["time"]
+                curves = [np.interp(t, c.series["time"], c.series["relative"]) for c in group]
+                # the legend names each Γ once, from the first study drawn, with its seed count
+                label = None
+                if base is studies[0][0]:
+                    n = len(group)
+                    label = f"Γ = {gamma_label(g)} ({n} seed{'s' if n > 1 else ''})"
+                ax.plot(t, 100 * np.mean(curves, axis=0), color=colors[g], ls=ls, label=label,
+                        alpha=1.0 if ls == "-" else SOFTENED_ALPHA)  # fmt: skip
+        done = [c for base, _ in studies for c in base
+                if c.settings.get("mode") == mode and c.get("h0") is not None]  # fmt: skip
         if mode == "dpp" and done:  # settling at u_szC from the start: the drained bound
             c = done[0]
             t = c.series["time"]
             s = c.get("u_terminal") * t
             bound = (1 - c.get("mean_phi0")) * s / (c.get("h0") - s) / c.get("phi0")
             ax.plot(t, 100 * bound, color="k", ls=":", lw=1.0, label="settling at $u_{szC}$")
-        ax.axhline(100 * RIGID, color="k", ls="--", lw=0.8, label="1% (rigid below)")
+        ax.axhline(100 * RIGID, color="k", ls="-.", lw=0.8, label="1% (rigid below)")
         ax.set_xlabel("time since the shaking started (s)")
         ax.set_ylabel(r"$\Delta\langle\phi\rangle/\phi_0$ (%)")
-        ax.set_title(f"{mode}: compaction, mean over seeds")
+        ax.set_title(f"{mode}: compaction, mean over seeds\n(solid: softening 1, dashed: 1e-2)")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize="x-small")
     _save(fig, path)
@@ -1435,7 +1446,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     thr, kn1 = groups["threshold"], groups["threshold_kn1"]
     stiff = groups["stiffness"] + check_runs_at_full_stiffness(kn1)
     has_thr = threshold_figure(thr, kn1, out_dir / FIGURES[0])
-    has_comp = compaction_figure(thr, out_dir / FIGURES[1])
+    has_comp = compaction_figure(thr, kn1, out_dir / FIGURES[1])
     has_rate = rate_figure(thr, kn1, out_dir / FIGURES[4])
     has_long = scene_a_long.long_figure(groups["long"], kn1, RIGID, out_dir / FIGURES[5])
     front = front_section(groups["reserve"], front_ds, out_dir)
@@ -1507,7 +1518,14 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
             "",
         ]
     if has_comp:
-        lines += [f"![compaction against time]({FIGURES[1]})", ""]
+        lines += [
+            "Compaction against time, mean over the seeds at each Γ: solid at the papers' "
+            "stiffness, dashed at softening 1e-2; the dotted line in dpp is a surface settling "
+            "at u_szC from the start (the drained bound above).",
+            "",
+            f"![compaction against time]({FIGURES[1]})",
+            "",
+        ]
     lines += [
         "## Over the papers' 10 s of shaking",
         "",
