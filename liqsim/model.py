@@ -102,6 +102,7 @@ class Model:
         self.gamma = contact_damping(spec)
         self.gamma_t = spec.contact.tangential_damping_ratio * self.gamma
         self.mu = spec.contact.friction
+        self.mu_r = spec.contact.rolling_friction
         self.d_mean = spec.grains.diameter.mean
         self.m_min = sphere_mass(
             diameter_range(grain_sizes(spec.grains.diameter))[0], spec.grains.density
@@ -214,8 +215,9 @@ class Model:
         forces_once(
             s.x, s.z, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, self.ext_fx, self.ext_fz,
             s.start, s.nbr, xi, self._fn, self._ft,
-            s.n_mobile, s.width, self.kn, self.kt, self.gamma, self.gamma_t, self.mu, 0.0, GRAVITY,
-            self.rho_f, self.water_level, fx, fz, tq, numba.get_num_threads(),
+            s.n_mobile, s.width, self.kn, self.kt, self.gamma, self.gamma_t, self.mu,
+            self.mu_r, 0.0, GRAVITY, self.rho_f, self.water_level, fx, fz, tq,
+            numba.get_num_threads(),
         )  # fmt: skip
         s.ax[:] = fx * s.inv_m
         s.az[:] = fz * s.inv_m
@@ -334,7 +336,7 @@ class Model:
                 s.start, s.nbr, s.xi, self._fn, self._ft,
                 s.x_ref, s.z_ref, s.wall_ref, s.disp_x, s.disp_z,
                 s.n_mobile, s.width, self.skin, self.kn, self.kt, self.gamma, self.gamma_t, self.mu,
-                GRAVITY,
+                self.mu_r, GRAVITY,
                 self.rho_f, self.water_level,
                 ev.code, ev.amplitude, ev.omega, ev.t_start, ev.x_start, ev.rec_t, ev.rec_x,
                 numba.get_num_threads(), OVERLAP_LIMIT, self.fluid is not None,

@@ -53,6 +53,7 @@ ROW_PITCH_DEFAULT = 1.05
 KEY_ADDED_AT_DEFAULT = {
     ("layer", "preparation", "row_pitch"): ROW_PITCH_DEFAULT,
     ("contact", "tangential_damping_ratio"): 0.0,
+    ("contact", "rolling_friction"): 0.0,
 }
 # simulated seconds between kinetic-energy checks while settling
 CHECK_INTERVAL = 0.01

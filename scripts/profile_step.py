@@ -70,8 +70,8 @@ def main() -> None:
                 s.x, s.z, s.vx, s.vz, s.w, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume,
                 model.ext_fx, model.ext_fz, s.start, s.nbr, xi, model._fn, model._ft, bounds, cross,
                 *scratch, s.n_mobile, s.width, model.kn, model.kt, model.gamma, model.gamma_t,
-                model.mu, model.dt, 9.81, model.rho_f, model.water_level, fx, fz, tq, n_chunks > 1,
-                False,
+                model.mu, model.mu_r, model.dt, 9.81, model.rho_f, model.water_level, fx, fz, tq,
+                n_chunks > 1, False,
             )  # fmt: skip
         return (time.perf_counter() - t0) / count
 

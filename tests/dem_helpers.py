@@ -22,12 +22,14 @@ class KernelRun:
         gamma=0.0,
         mu=0.0,
         gravity=0.0,
+        mu_r=0.0,
         skin=1e-3,
         rho_f=0.0,
         water_level=0.0,
     ):
         self.s = state
         self.dt, self.kn, self.kt, self.gamma, self.mu = dt, kn, kt, gamma, mu
+        self.mu_r = mu_r  # rolling friction (0: off)
         self.gravity, self.skin, self.rho_f, self.water_level = gravity, skin, rho_f, water_level
         self.t = 0.0
         n = state.n_total
@@ -64,6 +66,7 @@ class KernelRun:
             gamma,
             0.0,  # no tangential dashpot
             mu,
+            mu_r,
             0.0,
             gravity,
             rho_f,
@@ -118,6 +121,7 @@ class KernelRun:
             self.gamma,
             0.0,  # no tangential dashpot
             self.mu,
+            self.mu_r,
             self.gravity,
             self.rho_f,
             self.water_level,

@@ -152,6 +152,8 @@ class Contact(Section):
     `tangential_damping_ratio` adds a tangential dashpot γ_t = ratio × γ (on m_eff) to the
     spring, F_t = −k_t ξ − γ_t m_eff v_t (0, none, as the papers state; LAMMPS's
     gran/hooke/history default is 0.5).
+    `rolling_friction` μ_r adds a rolling-resistance torque of at most μ_r R* F_n against the
+    pair's relative rotation (0, none, as the papers state; liqsim.grains.contact.rolling_torque).
     """
 
     kn: PositiveFloat = 1.0e8
@@ -161,6 +163,7 @@ class Contact(Section):
     restitution: Fraction(ge=0.14, le=1) | None = None
     friction: NonNegFloat = 0.5
     tangential_damping_ratio: NonNegFloat = 0.0
+    rolling_friction: NonNegFloat = 0.0
     # fidelity knob: k_n and k_t are multiplied by `softening` and γ by sqrt(softening),
     # which keeps the restitution (a function of γ/sqrt(k_n/m_eff)) and allows a time step
     # 1/sqrt(softening) times larger; see docs/fidelity.md for what it costs in accuracy

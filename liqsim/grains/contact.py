@@ -52,3 +52,36 @@ def contact_force(delta, vn, vt, vs, xi, m_eff, kn, kt, gamma, gamma_t, mu, dt):
     xi_new = -(ft_cap + dash) * inv_kt if slide else xi_new
     ft = ft_cap if slide else ft
     return fn, ft, xi_new
+
+
+# the rolling torque's cap at slow relative rotation, as a fraction of the torque that would
+# stop an isolated pair's relative rotation in one step (kept below 1/3: a grain with up to
+# six contacts, each near its cap, still loses relative rotation without reversing it)
+ROLLING_STOP_FRACTION = 0.25
+
+
+@njit(cache=True, inline="always")
+def rolling_torque(w_rel, fn, ri, rj, inv_mi, inv_mj, mu_r, dt):
+    """Rolling-resistance torque on grain i of one contact (−it on j), off in the papers.
+
+    A constant directional torque (Zhou et al. 1999, Physica A 269, 536; model A in Ai
+    et al. 2011, Powder Technol. 206, 269) against the relative rotation ω_rel = ω_i − ω_j:
+
+      M_i = −sign(ω_rel) min(μ_r R* F_n, c I* |ω_rel| / Δt),  R* = r_i r_j/(r_i + r_j),
+
+    with I* = 1/(1/I_i + 1/I_j), I = (2/5) m r² (a wall half-grain does not rotate: 1/I = 0).
+    The second term keeps the torque from reversing a slow relative rotation within one step
+    (c = ROLLING_STOP_FRACTION), where the bare model A chatters about ω_rel = 0; it makes
+    a slowly rolling pair a stiff rotational dashpot, so a torque below μ_r R* F_n is resisted
+    by creep at ω_rel ≈ M Δt/(c I*), not held statically. μ_r is dimensionless
+    (`contact.rolling_friction`; 0: off, as the papers state no rolling resistance).
+    """
+    if w_rel == 0.0:  # no relative rotation, no torque (and no 0/0 at Δt = 0)
+        return 0.0
+    r_eff = ri * rj / (ri + rj)
+    inv_i = 2.5 * (inv_mi / (ri * ri) + inv_mj / (rj * rj))
+    cap = mu_r * r_eff * fn
+    step = inv_i * dt  # change of ω_rel per unit torque over one step
+    stop = ROLLING_STOP_FRACTION * math.fabs(w_rel) / step if step > 0.0 else math.inf
+    m = cap if cap < stop else stop
+    return -math.copysign(m, w_rel)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from liqsim.grains.contact import contact_force
+from liqsim.grains.contact import contact_force, rolling_torque
 from liqsim.grains.neighbors import build_neighbor_list, near_dx
 from liqsim.grains.wall import wall_motion
 
@@ -85,8 +85,8 @@ def chunk_plan(start, nbr, n_mobile, n_chunks):
 def _chunk_forces(
     lo, hi, x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
-    init,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
+    fx, fz, tq, store, init,
 ):  # fmt: skip
     """Forces of the grains lo..hi−1 and of their pairs; returns the largest overlap / radius.
 
@@ -162,17 +162,22 @@ def _chunk_forces(
             fix = -fn * nx + ft * tx
             fiz = -fn * nz + ft * tz
             lever = nz * fix - nx * fiz
+            # rolling resistance (`contact.rolling_friction`, off by default): a torque
+            # M on i and −M on j (0.0 exactly when off, so the sums are unchanged)
+            m_r = 0.0
+            if mu_r > 0.0:
+                m_r = rolling_torque(w[i] - w[j], fn, ri, rj, imi, inv_m[j], mu_r, dt)
             fxi += fix
             fzi += fiz
-            tqi += ri * lever
+            tqi += ri * lever + m_r
             if j < hi:
                 fx[j] -= fix
                 fz[j] -= fiz
-                tq[j] += rj * lever
+                tq[j] += rj * lever - m_r
             elif j < n_mobile:
                 cfx[k] = -fix
                 cfz[k] = -fiz
-                ctq[k] = rj * lever
+                ctq[k] = rj * lever - m_r
             # largest overlap / smaller radius, dividing only for a new maximum
             rmin = ri if ri < rj else rj
             if delta >= max_overlap * rmin * (1.0 - 1e-12):  # margin for rounding
@@ -189,14 +194,14 @@ def _chunk_forces(
 def _forces_threads(
     bounds, chunk_overlap, x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level, fx, fz, tq, store,
-    init,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
+    fx, fz, tq, store, init,
 ):  # fmt: skip
     for c in prange(bounds.shape[0] - 1):
         chunk_overlap[c] = _chunk_forces(
             bounds[c], bounds[c + 1], x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume,
             ext_fx, ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-            n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+            n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
             fx, fz, tq,
             store, init,
         )  # fmt: skip
@@ -206,7 +211,7 @@ def _forces_threads(
 def compute_forces(
     x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
-    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
     fx, fz, tq, threads, store=True, chunk_overlap=None, init=True,
 ):  # fmt: skip
     """Total force and torque on every mobile grain; returns the largest overlap / radius.
@@ -233,7 +238,7 @@ def compute_forces(
         _forces_threads(
             bounds, chunk_overlap, x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass, volume,
             ext_fx, ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-            n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+            n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
             fx, fz, tq,
             store, init,
         )  # fmt: skip
@@ -242,7 +247,7 @@ def compute_forces(
             chunk_overlap[c] = _chunk_forces(
                 bounds[c], bounds[c + 1], x, z, vx, vz, w, sx, sz, sw, r, inv_m, mass,
                 volume, ext_fx, ext_fz, start, nbr, xi, fn_store, ft_store, cfx, cfz, ctq,
-                n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+                n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
                 fx, fz, tq,
                 store, init,
             )  # fmt: skip
@@ -361,7 +366,7 @@ def _kick_threads(bounds, dt, vx, vz, w, ax, az, aw, fx, fz, tq, inv_m, inv_iner
 def forces_once(
     x, z, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
     start, nbr, xi, fn_store, ft_store,
-    n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+    n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
     fx, fz, tq, n_chunks,
 ):  # fmt: skip
     """`compute_forces` with its own chunk plan, for a single evaluation outside `advance`."""
@@ -370,7 +375,7 @@ def forces_once(
     return compute_forces(
         x, z, vx, vz, w, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
         start, nbr, xi, fn_store, ft_store, bounds, cross, np.zeros(k), np.zeros(k), np.zeros(k),
-        n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+        n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
         fx, fz, tq, False, True, None,
     )  # fmt: skip
 
@@ -382,7 +387,7 @@ def advance(
     r, inv_m, inv_inertia, mass, volume, ext_fx, ext_fz, wall_x0,
     start, nbr, xi, fn_store, ft_store,
     x_ref, z_ref, wall_ref, disp_x, disp_z,
-    n_mobile, width, skin, kn, kt, gamma, gamma_t, mu, gravity, rho_f, water_level,
+    n_mobile, width, skin, kn, kt, gamma, gamma_t, mu, mu_r, gravity, rho_f, water_level,
     code, amplitude, omega, t_start, x_start, rec_t, rec_x, n_chunks, overlap_limit, track=True,
 ):  # fmt: skip
     """Advance the grains `n_steps` velocity-Verlet steps of `dt` from time `t`.
@@ -494,7 +499,7 @@ def advance(
         ov = compute_forces(
             x, z, vpx, vpz, vpw, vx, vz, w, r, inv_m, mass, volume, ext_fx, ext_fz,
             start, nbr, xi, fn_store, ft_store, bounds, cross, cfx, cfz, ctq,
-            n_mobile, width, kn, kt, gamma, gamma_t, mu, dt, gravity, rho_f, water_level,
+            n_mobile, width, kn, kt, gamma, gamma_t, mu, mu_r, dt, gravity, rho_f, water_level,
             fx, fz, tq, threads, _step == n_steps - 1, chunk_overlap, False,
         )  # fmt: skip
         if ov > max_overlap:

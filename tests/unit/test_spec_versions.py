@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import yaml
 from conftest import tiny_spec_dict
 
@@ -16,28 +17,34 @@ from liqsim.sweep.results import config_differences
 REPO = Path(__file__).resolve().parents[2]
 
 
-def _without_dashpot_key(spec) -> str:
+# contact keys added after results and packings existed, with a non-default value each
+ADDED_CONTACT_KEYS = {"tangential_damping_ratio": 0.5, "rolling_friction": 0.1}
+
+
+def _without_key(spec, key: str) -> str:
     data = yaml.safe_load(spec_to_yaml(spec))
-    del data["contact"]["tangential_damping_ratio"]  # as written before the key existed
+    del data["contact"][key]  # as written before the key existed
     return yaml.safe_dump(data, sort_keys=False)
 
 
-def test_a_spec_stored_before_the_dashpot_key_still_matches():
+@pytest.mark.parametrize("key", ADDED_CONTACT_KEYS)
+def test_a_spec_stored_before_an_added_contact_key_still_matches(key):
     spec = build_spec(tiny_spec_dict())
-    old = _without_dashpot_key(spec)
+    old = _without_key(spec, key)
     assert spec_differences(old, spec_to_yaml(spec)) == []
     assert config_differences(old, spec) == []
-    contact = {**tiny_spec_dict()["contact"], "tangential_damping_ratio": 0.5}
-    dashpot = build_spec({**tiny_spec_dict(), "contact": contact})
-    assert spec_differences(old, spec_to_yaml(dashpot)) == ["contact.tangential_damping_ratio"]
+    contact = {**tiny_spec_dict()["contact"], key: ADDED_CONTACT_KEYS[key]}
+    changed = build_spec({**tiny_spec_dict(), "contact": contact})
+    assert spec_differences(old, spec_to_yaml(changed)) == [f"contact.{key}"]
 
 
-def test_the_packing_key_leaves_out_a_zero_dashpot():
+@pytest.mark.parametrize("key", ADDED_CONTACT_KEYS)
+def test_the_packing_key_leaves_out_an_added_contact_key_at_its_default(key):
     base = tiny_spec_dict()
     spec = build_spec(base)
-    dashpot = build_spec({**base, "contact": {**base["contact"], "tangential_damping_ratio": 0.5}})
-    assert packing_key(spec) != packing_key(dashpot)
-    # scene B's packing was cached under this key before the option existed (2026-12-15);
+    changed = build_spec({**base, "contact": {**base["contact"], key: ADDED_CONTACT_KEYS[key]}})
+    assert packing_key(spec) != packing_key(changed)
+    # scene B's packing was cached under this key before either option existed (2026-12-15);
     # a key that changes without a protocol change would orphan every cached packing
     assert packing_key(load_spec(REPO / "configs" / "scene_b.yaml")) == "57cf5e6e9995319a"
 

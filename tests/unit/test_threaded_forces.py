@@ -20,7 +20,7 @@ def big_state():
     return spec, tile(state, 48)  # ~2,500 grains: above the threading threshold
 
 
-def _forces(model, n_chunks, threads):
+def _forces(model, n_chunks, threads, mu_r=0.0):
     s = model.state
     n, k = s.n_total, s.nbr.shape[0]
     bounds, cross = chunk_plan(s.start, s.nbr, s.n_mobile, n_chunks)
@@ -30,18 +30,21 @@ def _forces(model, n_chunks, threads):
         s.x, s.z, s.vx, s.vz, s.w, s.vx, s.vz, s.w, s.r, s.inv_m, s.mass, s.volume, model.ext_fx,
         model.ext_fz, s.start, s.nbr, s.xi.copy(), fn, ft, bounds, cross, np.zeros(k),
         np.zeros(k), np.zeros(k), s.n_mobile, s.width, model.kn, model.kt, model.gamma, 0.0,
-        model.mu, model.dt, 9.81, 0.0, 0.0,
+        model.mu, mu_r, model.dt, 9.81, 0.0, 0.0,
         *out, threads,
     )  # fmt: skip
     return out, cross
 
 
 @pytest.mark.parametrize("n_chunks", [2, 4])
-def test_threaded_chunks_match_serial(big_state, n_chunks):
+@pytest.mark.parametrize("mu_r", [0.0, 0.1])
+def test_threaded_chunks_match_serial(big_state, n_chunks, mu_r):
     spec, state = big_state
     model = Model(spec, state, mode="dry", water_level=0.0)
-    (fx1, fz1, tq1), _ = _forces(model, 1, False)
-    (fx2, fz2, tq2), cross = _forces(model, n_chunks, True)
+    if mu_r:  # rolling torques need relative rotation: the cross-chunk ones are checked too
+        state.w[: state.n_mobile] = np.random.default_rng(1).normal(0.0, 1.0, state.n_mobile)
+    (fx1, fz1, tq1), _ = _forces(model, 1, False, mu_r)
+    (fx2, fz2, tq2), cross = _forces(model, n_chunks, True, mu_r)
     assert cross.size > 0  # the deferred reactions are exercised
     scale = np.abs(fz1[: state.n_mobile]).max()
     for a, b in ((fx1, fx2), (fz1, fz2)):
