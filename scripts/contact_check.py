@@ -44,14 +44,20 @@ LAWS = [
     ("μ = 0.1", "dpp", {"contact.friction": 0.1}),
     ("μ = 0.2", "dpp", {"contact.friction": 0.2}),
 ]
+# the two findings at the papers' stiffness, seed 1 (~12 min a case on two threads)
+STIFF = [
+    ("μ = 0.5, μ_r = 0.1", "hpp", {"contact.rolling_friction": 0.1}),
+    ("μ = 0.1", "dpp", {"contact.friction": 0.1}),
+]
+STIFF_SEED = 1
 
 
-def case_id(mode: str, overrides: dict, seed: int) -> str:
+def case_id(mode: str, overrides: dict, seed: int, stiff: bool = False) -> str:
     if "contact.rolling_friction" in overrides:
         tag = f"mur{round(100 * overrides['contact.rolling_friction']):03d}"
     else:
         tag = f"mu{round(10 * overrides['contact.friction']):02d}"
-    return f"{mode}_{tag}_s{seed}"
+    return f"{mode}_{tag}_s{seed}" + ("_kn1" if stiff else "")
 
 
 def packing_file(seed: int, packing_dir: Path | None) -> Path:
@@ -75,6 +81,12 @@ def write_sweep(out_dir: Path, packing_dir: Path | None) -> Path:
                 "fluid.mode": mode, "seed": seed, "layer.packing": packing,
                 **COMMON, **overrides,
             }  # fmt: skip
+        if seed == STIFF_SEED:
+            for _, mode, overrides in STIFF:
+                cases[case_id(mode, overrides, seed, stiff=True)] = {
+                    "fluid.mode": mode, "seed": seed, "layer.packing": packing,
+                    **COMMON, "contact.softening": 1.0, **overrides,
+                }  # fmt: skip
     sweep = {"base": str(BASE), "out_dir": str(out_dir.resolve()), "cases": cases}
     path = out_dir / "sweep.yaml"
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -91,28 +103,39 @@ def _stats(values: list[float], spec: str, scale: float = 1.0) -> str:
     return f"{statistics.mean(values):{spec}} ± {statistics.stdev(values):{spec}}"
 
 
+def _row(out_dir: Path, label: str, mode: str, ids: list[str]) -> str:
+    got = []
+    for cid in ids:
+        path = out_dir / f"{cid}.nc"
+        if path.exists():
+            metrics, _, ds = scene_a.measure(path)
+            ds.close()
+            got.append(metrics)
+    cells = [
+        _stats([m["relative"] for m in got], ".2f", 100.0),
+        _stats([m["column_ratio"] for m in got], ".2f"),
+        _stats([m["transmission"] for m in got], ".2f"),
+        _stats([m["p_mid"] for m in got], ".2f") if mode == "dpp" else "–",
+        _stats([m["wall_seconds"] for m in got], ".0f"),
+    ]
+    return f"| {mode} | {label} | {len(got)} | " + " | ".join(cells) + " |"
+
+
 def table(out_dir: Path) -> list[str]:
-    lines = [
+    """Markdown rows: the softened cases per contact law over the seeds, then the stiff ones."""
+    head = [
         "| mode | contact law in the run | seeds | Δ⟨φ⟩/φ0 after 3 s (%) | column rate / u_szC "
         "| transmission | mid-depth P'/σ0 | wall (s) |",
         "|" + " --- |" * 8,
     ]
+    lines = ["Softening 1e-2, seeds " + ", ".join(map(str, SEEDS)) + ":", "", *head]
     for label, mode, overrides in LAWS:
-        got = []
-        for seed in SEEDS:
-            path = out_dir / f"{case_id(mode, overrides, seed)}.nc"
-            if path.exists():
-                metrics, _, ds = scene_a.measure(path)
-                ds.close()
-                got.append(metrics)
-        cells = [
-            _stats([m["relative"] for m in got], ".2f", 100.0),
-            _stats([m["column_ratio"] for m in got], ".2f"),
-            _stats([m["transmission"] for m in got], ".2f"),
-            _stats([m["p_mid"] for m in got], ".2f") if mode == "dpp" else "–",
-            _stats([m["wall_seconds"] for m in got], ".0f"),
-        ]
-        lines.append(f"| {mode} | {label} | {len(got)} | " + " | ".join(cells) + " |")
+        ids = [case_id(mode, overrides, seed) for seed in SEEDS]
+        lines.append(_row(out_dir, label, mode, ids))
+    lines += ["", f"The papers' stiffness (softening 1), seed {STIFF_SEED}:", "", *head]
+    for label, mode, overrides in STIFF:
+        ids = [case_id(mode, overrides, STIFF_SEED, stiff=True)]
+        lines.append(_row(out_dir, label, mode, ids))
     return lines
 
 

@@ -162,22 +162,27 @@ def _chunk_forces(
             fix = -fn * nx + ft * tx
             fiz = -fn * nz + ft * tz
             lever = nz * fix - nx * fiz
-            # rolling resistance (`contact.rolling_friction`, off by default): a torque
-            # M on i and −M on j (0.0 exactly when off, so the sums are unchanged)
-            m_r = 0.0
-            if mu_r > 0.0:
-                m_r = rolling_torque(w[i] - w[j], fn, ri, rj, imi, inv_m[j], mu_r, dt)
             fxi += fix
             fzi += fiz
-            tqi += ri * lever + m_r
+            tqi += ri * lever
             if j < hi:
                 fx[j] -= fix
                 fz[j] -= fiz
-                tq[j] += rj * lever - m_r
+                tq[j] += rj * lever
             elif j < n_mobile:
                 cfx[k] = -fix
                 cfz[k] = -fiz
-                ctq[k] = rj * lever - m_r
+                ctq[k] = rj * lever
+            # rolling resistance (`contact.rolling_friction`, off by default): a torque M on
+            # i and −M on j, in a block of its own so that the law without it pays one
+            # predictable branch per contact and sums exactly as before
+            if mu_r > 0.0:
+                m_r = rolling_torque(w[i] - w[j], fn, ri, rj, imi, inv_m[j], mu_r, dt)
+                tqi += m_r
+                if j < hi:
+                    tq[j] -= m_r
+                elif j < n_mobile:
+                    ctq[k] -= m_r
             # largest overlap / smaller radius, dividing only for a new maximum
             rmin = ri if ri < rj else rj
             if delta >= max_overlap * rmin * (1.0 - 1e-12):  # margin for rounding

@@ -20,10 +20,12 @@ def test_sweep_pins_one_packing_per_seed_and_changes_only_the_contact(tmp_path):
     sweep_file = contact_check.write_sweep(tmp_path / "out", packings)
     data = yaml.safe_load(sweep_file.read_text())
     cases = data["cases"]
-    assert len(cases) == len(contact_check.SEEDS) * len(contact_check.LAWS)
+    n = len(contact_check.SEEDS) * len(contact_check.LAWS) + len(contact_check.STIFF)
+    assert len(cases) == n
     for cid, keys in cases.items():
         assert keys["layer.packing"] == str((packings / f"s{keys['seed']}.h5").resolve())
-        assert cid.endswith(f"_s{keys['seed']}") and cid.startswith(keys["fluid.mode"])
+        assert f"_s{keys['seed']}" in cid and cid.startswith(keys["fluid.mode"])
+        assert keys["contact.softening"] == (1.0 if cid.endswith("_kn1") else 0.01)
         varied = set(keys) - {"fluid.mode", "seed", "layer.packing", *contact_check.COMMON}
         assert varied <= {"contact.friction", "contact.rolling_friction"} and len(varied) == 1
     # each case's contact law, as the base spec resolves it (the packing files are missing
@@ -42,5 +44,6 @@ def test_sweep_pins_one_packing_per_seed_and_changes_only_the_contact(tmp_path):
 
 def test_table_says_not_run_without_results(tmp_path):
     lines = contact_check.table(tmp_path)
-    assert len(lines) == 2 + len(contact_check.LAWS)
-    assert all("not run" in line for line in lines[2:])
+    rows = [line for line in lines if line.startswith("| hpp") or line.startswith("| dpp")]
+    assert len(rows) == len(contact_check.LAWS) + len(contact_check.STIFF)
+    assert all("not run" in row for row in rows)
