@@ -9,8 +9,8 @@ pinned with `layer.packing`, so that only the run's contact law changes: the fri
 for 3 s at softening 1e-2, and dpp at the two lowest frictions. The script writes the sweep
 spec into the runs folder (the packing paths are this machine's), runs it with `liqsim
 sweep --resume` and prints a markdown table of the scene A report's measures, mean ± seed
-spread (sample standard deviation) per contact law. Cost: 1.5-3 min a case on two
-threads, 27 cases.
+spread (sample standard deviation) per contact law, then the two findings at the papers'
+stiffness (seed 1). Cost: 27 cases of 1.5-3 min on two threads and two of 13-15 min.
 
     python scripts/contact_check.py [--report-only] [--runs-dir runs] [--packing-dir DIR]
 """
@@ -27,6 +27,7 @@ import yaml
 
 from liqsim.config import load_spec
 from liqsim.preparation import cached_packing_path, load_or_prepare, packing_key
+from liqsim.sweep.results import is_complete
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = ROOT / "configs" / "scene_a_threshold.yaml"
@@ -107,7 +108,7 @@ def _row(out_dir: Path, label: str, mode: str, ids: list[str]) -> str:
     got = []
     for cid in ids:
         path = out_dir / f"{cid}.nc"
-        if path.exists():
+        if is_complete(path):  # a case still running is left out
             metrics, _, ds = scene_a.measure(path)
             ds.close()
             got.append(metrics)
