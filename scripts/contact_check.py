@@ -18,13 +18,13 @@ stiffness (seed 1). Cost: 27 cases of 1.5-3 min on two threads and two of 13-15 
 from __future__ import annotations
 
 import argparse
-import statistics
 from pathlib import Path
 
 import report_tools
 import reproduce_scene_a as scene_a
 import yaml
 
+from liqsim.analysis.study import seed_stats
 from liqsim.config import load_spec
 from liqsim.preparation import cached_packing_path, load_or_prepare, packing_key
 from liqsim.sweep.results import is_complete
@@ -51,6 +51,11 @@ STIFF = [
     ("μ = 0.1", "dpp", {"contact.friction": 0.1}),
 ]
 STIFF_SEED = 1
+# the case groups: title, contact laws, seeds, at the papers' stiffness
+GROUPS = [
+    ("Softening 1e-2, seeds " + ", ".join(map(str, SEEDS)), LAWS, SEEDS, False),
+    (f"The papers' stiffness (softening 1), seed {STIFF_SEED}", STIFF, (STIFF_SEED,), True),
+]
 
 
 def case_id(mode: str, overrides: dict, seed: int, stiff: bool = False) -> str:
@@ -74,19 +79,16 @@ def packing_file(seed: int, packing_dir: Path | None) -> Path:
 
 
 def write_sweep(out_dir: Path, packing_dir: Path | None) -> Path:
+    packings = {seed: str(packing_file(seed, packing_dir)) for seed in SEEDS}
     cases = {}
     for seed in SEEDS:
-        packing = str(packing_file(seed, packing_dir))
-        for _, mode, overrides in LAWS:
-            cases[case_id(mode, overrides, seed)] = {
-                "fluid.mode": mode, "seed": seed, "layer.packing": packing,
-                **COMMON, **overrides,
-            }  # fmt: skip
-        if seed == STIFF_SEED:
-            for _, mode, overrides in STIFF:
-                cases[case_id(mode, overrides, seed, stiff=True)] = {
-                    "fluid.mode": mode, "seed": seed, "layer.packing": packing,
-                    **COMMON, "contact.softening": 1.0, **overrides,
+        for _, laws, seeds, stiff in GROUPS:
+            if seed not in seeds:
+                continue
+            for _, mode, overrides in laws:
+                cases[case_id(mode, overrides, seed, stiff)] = {
+                    "fluid.mode": mode, "seed": seed, "layer.packing": packings[seed], **COMMON,
+                    **({"contact.softening": 1.0} if stiff else {}), **overrides,
                 }  # fmt: skip
     sweep = {"base": str(BASE), "out_dir": str(out_dir.resolve()), "cases": cases}
     path = out_dir / "sweep.yaml"
@@ -95,16 +97,7 @@ def write_sweep(out_dir: Path, packing_dir: Path | None) -> Path:
     return path
 
 
-def _stats(values: list[float], spec: str, scale: float = 1.0) -> str:
-    values = [scale * v for v in values if v is not None]
-    if not values:
-        return "not run"
-    if len(values) == 1:
-        return format(values[0], spec)
-    return f"{statistics.mean(values):{spec}} ± {statistics.stdev(values):{spec}}"
-
-
-def _row(out_dir: Path, label: str, mode: str, ids: list[str]) -> str:
+def _row(out_dir: Path, label: str, mode: str, ids: list[str]) -> list[str]:
     got = []
     for cid in ids:
         path = out_dir / f"{cid}.nc"
@@ -112,31 +105,30 @@ def _row(out_dir: Path, label: str, mode: str, ids: list[str]) -> str:
             metrics, _, ds = scene_a.measure(path)
             ds.close()
             got.append(metrics)
-    cells = [
-        _stats([m["relative"] for m in got], ".2f", 100.0),
-        _stats([m["column_ratio"] for m in got], ".2f"),
-        _stats([m["transmission"] for m in got], ".2f"),
-        _stats([m["p_mid"] for m in got], ".2f") if mode == "dpp" else "–",
-        _stats([m["wall_seconds"] for m in got], ".0f"),
-    ]
-    return f"| {mode} | {label} | {len(got)} | " + " | ".join(cells) + " |"
+
+    def cell(key: str, spec: str, scale: float = 1.0) -> str:
+        if not got:
+            return scene_a.NOT_RUN
+        return scene_a.fmt_stats(seed_stats([m[key] for m in got]), spec, scale, len(ids))
+
+    return [
+        mode, label, str(len(got)), cell("relative", ".2f", 100.0), cell("column_ratio", ".2f"),
+        cell("transmission", ".2f"), cell("p_mid", ".2f") if mode == "dpp" else "–",
+        cell("wall_seconds", ".0f"),
+    ]  # fmt: skip
 
 
 def table(out_dir: Path) -> list[str]:
-    """Markdown rows: the softened cases per contact law over the seeds, then the stiff ones."""
-    head = [
-        "| mode | contact law in the run | seeds | Δ⟨φ⟩/φ0 after 3 s (%) | column rate / u_szC "
-        "| transmission | mid-depth P'/σ0 | wall (s) |",
-        "|" + " --- |" * 8,
-    ]
-    lines = ["Softening 1e-2, seeds " + ", ".join(map(str, SEEDS)) + ":", "", *head]
-    for label, mode, overrides in LAWS:
-        ids = [case_id(mode, overrides, seed) for seed in SEEDS]
-        lines.append(_row(out_dir, label, mode, ids))
-    lines += ["", f"The papers' stiffness (softening 1), seed {STIFF_SEED}:", "", *head]
-    for label, mode, overrides in STIFF:
-        ids = [case_id(mode, overrides, STIFF_SEED, stiff=True)]
-        lines.append(_row(out_dir, label, mode, ids))
+    """Markdown tables, one per case group: each contact law, mean ± seed spread."""
+    header = ["mode", "contact law in the run", "seeds", "Δ⟨φ⟩/φ0 after 3 s (%)",
+              "column rate / u_szC", "transmission", "mid-depth P'/σ0", "wall (s)"]  # fmt: skip
+    lines: list[str] = []
+    for title, laws, seeds, stiff in GROUPS:
+        rows = [
+            _row(out_dir, label, mode, [case_id(mode, overrides, s, stiff) for s in seeds])
+            for label, mode, overrides in laws
+        ]
+        lines += ([""] if lines else []) + [f"{title}:", "", *report_tools.table(header, rows)]
     return lines
 
 

@@ -64,19 +64,21 @@ def test_spinning_grain_on_a_wall_grain_stops_at_the_analytic_rate(mu_r):
     assert st.x[0] == pytest.approx(0.05, abs=1e-9)
 
 
-def test_off_by_default_changes_nothing():
-    # μ_r = 0 must be bit for bit the law without rolling resistance
+def test_off_leaves_a_spin_alone():
+    # μ_r = 0 (the default, the papers' law): without friction nothing acts on the spin of a
+    # grain resting on a wall grain, so it keeps its ω exactly; the same grain with μ_r > 0
+    # loses spin (the block is switched by μ_r, not always on or always off)
     width, r, r_w = 0.1, 0.005, 0.004
-    results = []
-    for mu_r in (0.0, None):
+    spins = {}
+    for mu_r in (0.0, 0.05):
         st = GrainState.new(np.array([0.05]), np.array([r + r_w - 1e-6]), np.array([r]),
-                            np.array([0.0505]), np.array([r_w]), width, 2640.0)  # fmt: skip
-        st.w[0] = 5.0
+                            np.array([0.05]), np.array([r_w]), width, 2640.0)  # fmt: skip
         m = st.mass[0]
-        kwargs = {} if mu_r is None else {"mu_r": mu_r}
-        run = KernelRun(st, 0.05 * math.sqrt(m / KN), KN, kt=2.64 * KN, gamma=1e3, mu=0.5,
-                        gravity=9.81, **kwargs)  # fmt: skip
+        run = KernelRun(st, 0.05 * math.sqrt(m / KN), KN, gamma=2 * math.sqrt(KN / m), mu=0.0,
+                        mu_r=mu_r, skin=1e-3)  # fmt: skip
+        run.ext_fz[0] = -0.2
+        st.w[0] = 5.0
         run.step(3000)
-        results.append((st.x.copy(), st.z.copy(), st.w.copy()))
-    for a, b in zip(*results, strict=True):
-        np.testing.assert_array_equal(a, b)
+        spins[mu_r] = st.w[0]
+    assert spins[0.0] == 5.0
+    assert spins[0.05] < 5.0 * (1 - 1e-3)
