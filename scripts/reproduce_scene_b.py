@@ -55,6 +55,13 @@ RATIO_KEYS = ("front_velocity_ratio", "delta_phi_balance_ratio", "settling_ratio
 # the summary of the runs made with the fluid fill before its fix (2026-12-15), kept to
 # compare with: docs/fidelity.md
 BEFORE_FIX_CSV = "scene_b_summary_before_fill_fix.csv"
+# the summary of the runs made before the tangential-spring fix (0d993af, 2026-12-24; the
+# contact history grew by the predicted slip, a numerical dashpot): CHANGELOG, docs/packing.md
+BEFORE_SPRING_FIX_CSV = "scene_b_summary_before_spring_fix.csv"
+# Files and summary rows record the commit that ran them (`source_revision`) since a2a2928,
+# which came after the spring fix; one that records none was made by older code, so possibly
+# by the pre-fix kernel, and is not used.
+NO_REVISION = "records no source revision: made before the tangential-spring fix; rerun"
 START_LIMIT = 0.1  # |P'/σ0| at t = 0 above which a case did not start at rest
 SUMMARY_CSV = "scene_b_summary.csv"
 KEPT = "kept"  # Case.source of a case read back from the committed summary row
@@ -196,12 +203,19 @@ def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> li
         if case.ok and _other_softening(case.softening, want):
             case.status = stale(case.softening, want)
             case.analysis = None
+        elif case.ok and not case.summary.get("source_revision"):
+            case.status = f"stale (result file {NO_REVISION})"
+            case.analysis = None
         if not case.ok and c.id in kept:
-            row_softening = kept[c.id].get("softening")
-            if not _other_softening(row_softening, want):
-                case = kept_case(case, kept[c.id])
-            elif case.status == NOT_RUN:
-                case.status = stale(row_softening, want, "kept row")
+            row = kept[c.id]
+            if _other_softening(row.get("softening"), want):
+                if case.status == NOT_RUN:
+                    case.status = stale(row.get("softening"), want, "kept row")
+            elif not row.get("source_revision"):
+                if case.status == NOT_RUN:
+                    case.status = f"stale (kept row {NO_REVISION})"
+            else:
+                case = kept_case(case, row)
         out.append(case)
     return out
 
@@ -464,7 +478,7 @@ def fill_lines(cases: list[Case]) -> list[str]:
 
 
 def before_fix_rows(cases: list[Case], path: Path) -> list[list[str]]:
-    """Per case present both here and in the summary from before the fill fix: old, new."""
+    """Per case present both here and in the summary at `path` (made before a fix): old, new."""
     before = read_summary(path)
     if not before:
         return []
@@ -491,19 +505,41 @@ def before_fix_rows(cases: list[Case], path: Path) -> list[list[str]]:
     return rows
 
 
-def before_fix_section(cases: list[Case], path: Path) -> list[str]:
+def before_fix_section(cases: list[Case], path: Path, fix: str, left: str) -> list[str]:
+    """The cases run both before `fix` (the summary at `path`) and here, old → new."""
     rows = before_fix_rows(cases, path)
     if not rows:
         return []
     return [
-        "## Before and after the fill fix",
+        f"## Before and after the {fix}",
         "",
-        "The same case run with the fluid fill before its fix (left of each arrow, "
-        f"`{BEFORE_FIX_CSV}`) and after it (right). Δφ, front velocity (mm/s), settlement "
-        "(mm), max P'/σ0:",
+        f"Left of each arrow: {left} (`{path.name}`); right: the same case in this report. "
+        "Δφ, front velocity (mm/s), settlement (mm), max P'/σ0:",
         "",
         *table(["case", "class", "Δφ", "u_front", "settlement", "max P'/σ0"], rows),
         "",
+    ]
+
+
+def fix_sections(cases: list[Case], out_dir: Path) -> list[str]:
+    """The two fixes whose earlier runs the sweep replaced: the fluid fill and the spring."""
+    return [
+        *before_fix_section(
+            cases,
+            out_dir / BEFORE_FIX_CSV,
+            "fill fix",
+            "the case run with the fluid fill before its fix (and by the kernel before the "
+            "tangential-spring fix)",
+        ),
+        *before_fix_section(
+            cases,
+            out_dir / BEFORE_SPRING_FIX_CSV,
+            "tangential-spring fix",
+            "the case run by the kernel before the tangential-spring fix (0d993af), at "
+            "5aa5f61 on the packing that code prepared (5,987 grains). The packing here is "
+            "another realisation of the same protocol, so a difference holds the "
+            "realisation's change besides the fix's",
+        ),
     ]
 
 
@@ -593,7 +629,10 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "until the resonance is 5 times the shaking frequency (from 1e-2 at 2.41 Hz to 0.2 "
         'at 13.19 Hz; docs/fidelity.md, "Softening lowers the layer\'s resonance"); a file '
         "or kept row made at another softening than the case now resolves to is shown as "
-        "stale and not used.",
+        "stale and not used. So is one that records no source revision: files and rows "
+        "record the commit that ran them since a2a2928, which came after the "
+        "tangential-spring fix (0d993af), so one without is possibly the pre-fix kernel's "
+        f"(its numbers stay in `{BEFORE_SPRING_FIX_CSV}`, compared below once rerun).",
         "",
         "## Against the paper and the theory",
         "",
@@ -654,7 +693,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         *off_band_lines(cases),
         "",
-        *before_fix_section(cases, out_dir / BEFORE_FIX_CSV),
+        *fix_sections(cases, out_dir),
         "## Per case",
         "",
         "A in cm, f in Hz, Sp in J m⁻³ s⁻¹, front velocity in mm/s, t_i and t_e in s, z0 (the "

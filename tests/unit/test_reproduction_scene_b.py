@@ -35,6 +35,7 @@ def test_report_and_summary_carry_the_analysis_of_the_file(tmp_path):
     runs = tmp_path / "runs" / "scene_b"
     runs.mkdir(parents=True)
     ds = make_dataset(Scenario())  # dpp, a front rising from t = 0.5 s over 10 s
+    ds.attrs["source_revision"] = "0123abc"
     ds.to_netcdf(runs / "s3.nc")
     (runs / "s4.nc").write_bytes(b"")  # a run in progress
     text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
@@ -120,6 +121,7 @@ def _s3_run(tmp_path: Path):
     runs = tmp_path / "runs" / "scene_b"
     runs.mkdir(parents=True)
     ds = make_dataset(Scenario())
+    ds.attrs["source_revision"] = "0123abc"  # as liqsim.provenance records it
     ds.to_netcdf(runs / "s3.nc")
     out = tmp_path / "out"
     out.mkdir()
@@ -233,3 +235,45 @@ def test_the_sweeps_softening_comments_are_what_fast_resolves_to():
         assert c.spec.contact.softening == pytest.approx(float(said[c.id]), rel=1e-9), c.id
     assert resolved == sorted(resolved)  # cheapest first
     assert len({packing_key(c.spec) for c in cases}) == 1
+
+
+def test_a_file_or_row_without_a_source_revision_is_stale(tmp_path):
+    """Runs before a2a2928 record no commit and may be the kernel's before the tangential-
+    spring fix: neither the file nor its committed row stands for the case."""
+    runs, ds, out = _s3_run(tmp_path)
+    repro.build_report(tmp_path / "runs", out, "test")
+    path = out / repro.SUMMARY_CSV
+    rows = _rows(path)
+    assert rows["s3"]["source_revision"] == "0123abc"  # the committed row carries it
+    old = ds.copy()
+    del old.attrs["source_revision"]
+    (runs / "s3.nc").unlink()
+    old.to_netcdf(runs / "s3.nc")
+    cases = {c.id: c for c in repro.collect(tmp_path / "runs")}
+    assert cases["s3"].status == f"stale (result file {repro.NO_REVISION})"
+    assert cases["s3"].analysis is None
+    # the same case's row without the revision is not kept either
+    (runs / "s3.nc").unlink()
+    rows["s3"]["source_revision"] = ""
+    with path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows["s3"]))
+        w.writeheader()
+        w.writerows(rows.values())
+    cases = {c.id: c for c in repro.collect(tmp_path / "runs", repro.read_kept(path))}
+    assert not cases["s3"].ok and not cases["s3"].kept
+    assert cases["s3"].status == f"stale (kept row {repro.NO_REVISION})"
+
+
+def test_report_compares_with_the_runs_from_before_the_spring_fix(tmp_path):
+    _, ds, out = _s3_run(tmp_path)
+    with (out / repro.BEFORE_SPRING_FIX_CSV).open("w", newline="") as fh:
+        w = csv.DictWriter(fh, ["id", "status", "classification", "delta_phi"])
+        w.writeheader()
+        w.writerow({"id": "s3", "status": "ok", "classification": "not", "delta_phi": ""})
+    text = repro.build_report(tmp_path / "runs", out, "test").read_text()
+    assert "## Before and after the fill fix" not in text  # no such summary here
+    section = text.split("## Before and after the tangential-spring fix")[1]
+    rows = [x for x in section.split("## Per case")[0].splitlines() if x.startswith("| s")]
+    summary = analyze_dataset(ds)
+    assert rows == [rows[0]] and rows[0].startswith(f"| s3 | not → {summary['classification']} |")
+    assert f"– → {summary['delta_phi']:.4f}" in rows[0]

@@ -88,11 +88,13 @@ def _shear_ratio(ds) -> float:
 
 @pytest.mark.xfail(
     strict=False,
-    reason="the bracket is not yet true for every realisation: these loose (φ0 ≈ 0.45, "
+    reason="not true for every realisation of this small column: its loose (φ0 ≈ 0.45, "
     "protocol-1) soft packings compact 0.02-1.35 % at Γ = 0.10 depending on seed and thread "
-    "count (1.35 % measured in a clean-clone CI run, 0.87 % before); the papers' dense "
-    "packing (docs/packing.md) and the scene A threshold study (issue 11 item 4) are "
-    "needed to make Γ = 0.10 rigid with margin",
+    "count (1.35 % measured in a clean-clone CI run, 0.87 % before). On the papers' dense "
+    "packings (φ0 0.434) the full-width scene A layer is rigid at Γ ≤ 0.10 on every seed "
+    "(0.03 % at the papers' stiffness, docs/reproduction/scene_a.md), a run too long for "
+    "the tests, and on those packings it also compacts under 1 % at Γ = 0.20 (issue 11's "
+    "open rows), so they could not serve the next test",
 )
 def test_layer_is_rigid_at_the_papers_threshold(shaken):
     for ds in shaken["rigid"]:
