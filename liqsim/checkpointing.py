@@ -204,6 +204,11 @@ class CheckpointMixin:
             self.front_stop = FrontStop.from_state(sched["front_stop"])
         fingerprint = self.attrs["packing_fingerprint"]  # of the checkpoint's initial state
         self.attrs = json.loads(ckpt["result_attrs"])
+        now = numba.get_num_threads()
+        if int(self.attrs.get("threads", now)) != now:  # resumed on other threads (run())
+            before = self.attrs.get("threads_history", str(self.attrs["threads"]))
+            self.attrs["threads_history"] = f"{before},{now}"
+            self.attrs["threads"] = now
         # a checkpoint from before the attribute lacks it
         self.attrs.setdefault("packing_fingerprint", fingerprint)
         # a run resumed under other code says so (files from before the attribute lack it)

@@ -105,6 +105,7 @@ class Simulation(CheckpointMixin):
         quiet: bool = False,
         resume: bool = False,
         progress_label: str | None = None,
+        threads_may_change: bool = False,
     ):
         self.spec = spec
         self.out_path = Path(out_path or spec.output.path)
@@ -112,6 +113,8 @@ class Simulation(CheckpointMixin):
         self.quiet = quiet
         self.resume = resume
         self.progress_label = progress_label
+        # resume on this call's threads when the checkpoint ran on more (not bit for bit)
+        self.threads_may_change = threads_may_change
         self.callbacks: list[Callback] = []
         self.say: Callable[[str], None] = (lambda m: None) if quiet else stderr_line
         self.n_checkpoints = 0
@@ -251,14 +254,22 @@ class Simulation(CheckpointMixin):
                 return self.out_path
             ckpt = self._read_resumable(records)
             threads = int(ckpt["threads"])
-            if threads != numba.get_num_threads():
-                if threads > numba.config.NUMBA_NUM_THREADS:
-                    raise LiqsimError(
-                        f"Cannot resume from `{self.checkpoint_path}` bit for bit: it ran on "
-                        f"{threads} threads, this process allows {numba.config.NUMBA_NUM_THREADS}"
-                        f" (set NUMBA_NUM_THREADS={threads})."
-                    )
+            # never more threads than the caller allows (a sweep worker's share of the
+            # cores): more would oversubscribe the machine and stall at every barrier
+            allowed = threads_before
+            if threads <= allowed:
                 numba.set_num_threads(threads)  # same thread count, same summation order
+            elif self.threads_may_change:
+                self.say(
+                    f"resuming on {allowed} thread(s), not the checkpoint's {threads}: the "
+                    "summation order changes, so the run is not bit for bit an unbroken one"
+                )
+            else:
+                raise LiqsimError(
+                    f"Cannot resume from `{self.checkpoint_path}` bit for bit: it ran on "
+                    f"{threads} threads, this process allows {allowed} "
+                    f"(set NUMBA_NUM_THREADS={threads})."
+                )
         try:
             return self._run(records, ckpt)
         finally:
@@ -424,6 +435,7 @@ def run(
     quiet: bool = False,
     resume: bool = False,
     progress_label: str | None = None,
+    threads_may_change: bool = False,
 ) -> Path:
     """Run `spec` and write its result file; returns the path.
 
@@ -439,6 +451,11 @@ def run(
         Continue from the checkpoint beside the result file (``<stem>.ckpt.h5``).
     progress_label : str, optional
         Log progress lines with this prefix every `SWEEP_LOG_EVERY` s, even when `quiet`.
+    threads_may_change : bool
+        With `resume`, a checkpoint written on more threads than this call may use
+        (``numba.get_num_threads()``) resumes on this call's threads instead of raising: the
+        run is then not bit for bit an unbroken one, and the result file's
+        ``threads_history`` says so. A checkpoint on fewer threads resumes on its own count.
 
     Raises
     ------
@@ -447,4 +464,11 @@ def run(
     LiqsimError
         For bad input, an unstable run, or a checkpoint that does not fit the spec.
     """
-    return Simulation(spec, out_path, quiet, resume=resume, progress_label=progress_label).run()
+    return Simulation(
+        spec,
+        out_path,
+        quiet,
+        resume=resume,
+        progress_label=progress_label,
+        threads_may_change=threads_may_change,
+    ).run()

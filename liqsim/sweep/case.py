@@ -129,7 +129,11 @@ def _run_dem(spec: RunSpec, result: Path, resume: bool, label: str | None = None
 
     finder = getattr(simulation, "resumable_checkpoint", None)
     again = resume and finder is not None and finder(spec, result) is not None
-    return simulation.run(spec, result, quiet=True, resume=again, progress_label=label)
+    # a checkpoint from a layout with more threads per case resumes on this worker's share
+    # (limit_threads) instead of oversubscribing the cores
+    return simulation.run(
+        spec, result, quiet=True, resume=again, progress_label=label, threads_may_change=True
+    )
 
 
 def analyse_result(path: Path, write: bool) -> dict[str, Any]:

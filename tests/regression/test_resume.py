@@ -203,3 +203,58 @@ def test_a_stop_requested_in_the_sample_that_ends_an_event_stops_at_that_sample(
     assert partial["attrs"]["completed"] == 0 and len(partial["time"]) == 3
     Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
     assert_same_result(_fields(straight), _fields(out))
+
+
+def _interrupt_on(threads: int, out) -> None:
+    """An hpp run on `threads` numba threads, interrupted after 3 samples (a checkpoint)."""
+    numba.set_num_threads(threads)
+    sim = Simulation(_spec("hpp"), out, quiet=True)
+    sim.add_callback(_signal_after(3))
+    with pytest.raises(Interrupted):
+        sim.run()
+
+
+def _resume_seeing_threads(out) -> set[int]:
+    """Resume as a sweep does; the numba thread counts the run's samples saw."""
+    seen: list[int] = []
+    sim = Simulation(_spec("hpp"), out, quiet=True, resume=True, threads_may_change=True)
+    sim.add_callback(Callback("threads", lambda s: seen.append(numba.get_num_threads())))
+    sim.run()
+    return set(seen)
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
+def test_a_resume_never_uses_more_threads_than_its_caller_allows(tmp_path):
+    """A sweep worker's share of the cores is a cap: a checkpoint written on two threads,
+    resumed where one is allowed, runs on one (saying so in the file) or refuses, but never
+    takes the second thread back from the other worker."""
+    out = tmp_path / "r.nc"
+    cap = numba.get_num_threads()
+    try:
+        _interrupt_on(2, out)
+        numba.set_num_threads(1)  # what limit_threads does in a two-worker sweep
+        with pytest.raises(LiqsimError, match="it ran on 2 threads, this process allows 1"):
+            Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
+        assert _resume_seeing_threads(out) == {1}
+        assert numba.get_num_threads() == 1  # the caller's setting is restored
+    finally:
+        numba.set_num_threads(cap)
+    attrs = _fields(out)["attrs"]
+    assert attrs["completed"] == 1
+    assert attrs["threads"] == 1 and attrs["threads_history"] == "2,1"
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
+def test_a_resume_on_more_allowed_threads_keeps_the_checkpoints_count(tmp_path):
+    """The other way round stays bit for bit: a one-thread checkpoint resumes on one thread
+    where more are allowed, and the file records no change."""
+    out = tmp_path / "r.nc"
+    cap = numba.get_num_threads()
+    try:
+        _interrupt_on(1, out)
+        numba.set_num_threads(2)
+        assert _resume_seeing_threads(out) == {1}
+    finally:
+        numba.set_num_threads(cap)
+    attrs = _fields(out)["attrs"]
+    assert attrs["threads"] == 1 and "threads_history" not in attrs
