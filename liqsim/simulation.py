@@ -260,10 +260,15 @@ class Simulation(CheckpointMixin):
             if threads <= allowed:
                 numba.set_num_threads(threads)  # same thread count, same summation order
             elif self.threads_may_change:
-                self.say(
+                note = (
                     f"resuming on {allowed} thread(s), not the checkpoint's {threads}: the "
                     "summation order changes, so the run is not bit for bit an unbroken one"
                 )
+                # a sweep case runs quiet but labelled: its log lines reach the sweep's stderr
+                if self.progress_label is not None:
+                    stderr_line(f"{self.progress_label}: {note}")
+                else:
+                    self.say(note)
             else:
                 raise LiqsimError(
                     f"Cannot resume from `{self.checkpoint_path}` bit for bit: it ran on "

@@ -217,14 +217,16 @@ def _interrupt_on(threads: int, out) -> None:
 def _resume_seeing_threads(out) -> set[int]:
     """Resume as a sweep does; the numba thread counts the run's samples saw."""
     seen: list[int] = []
-    sim = Simulation(_spec("hpp"), out, quiet=True, resume=True, threads_may_change=True)
+    sim = Simulation(
+        _spec("hpp"), out, quiet=True, resume=True, progress_label="s18", threads_may_change=True
+    )
     sim.add_callback(Callback("threads", lambda s: seen.append(numba.get_num_threads())))
     sim.run()
     return set(seen)
 
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
-def test_a_resume_never_uses_more_threads_than_its_caller_allows(tmp_path):
+def test_a_resume_never_uses_more_threads_than_its_caller_allows(tmp_path, capsys):
     """A sweep worker's share of the cores is a cap: a checkpoint written on two threads,
     resumed where one is allowed, runs on one (saying so in the file) or refuses, but never
     takes the second thread back from the other worker."""
@@ -235,8 +237,11 @@ def test_a_resume_never_uses_more_threads_than_its_caller_allows(tmp_path):
         numba.set_num_threads(1)  # what limit_threads does in a two-worker sweep
         with pytest.raises(LiqsimError, match="it ran on 2 threads, this process allows 1"):
             Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
+        capsys.readouterr()
         assert _resume_seeing_threads(out) == {1}
         assert numba.get_num_threads() == 1  # the caller's setting is restored
+        # the sweep's log says so, under the case's label
+        assert "s18: resuming on 1 thread(s), not the checkpoint's 2" in capsys.readouterr().err
     finally:
         numba.set_num_threads(cap)
     attrs = _fields(out)["attrs"]
@@ -245,7 +250,7 @@ def test_a_resume_never_uses_more_threads_than_its_caller_allows(tmp_path):
 
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
-def test_a_resume_on_more_allowed_threads_keeps_the_checkpoints_count(tmp_path):
+def test_a_resume_on_more_allowed_threads_keeps_the_checkpoints_count(tmp_path, capsys):
     """The other way round stays bit for bit: a one-thread checkpoint resumes on one thread
     where more are allowed, and the file records no change."""
     out = tmp_path / "r.nc"
@@ -253,7 +258,9 @@ def test_a_resume_on_more_allowed_threads_keeps_the_checkpoints_count(tmp_path):
     try:
         _interrupt_on(1, out)
         numba.set_num_threads(2)
+        capsys.readouterr()
         assert _resume_seeing_threads(out) == {1}
+        assert "resuming on" not in capsys.readouterr().err
     finally:
         numba.set_num_threads(cap)
     attrs = _fields(out)["attrs"]
