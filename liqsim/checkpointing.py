@@ -204,8 +204,8 @@ class CheckpointMixin:
             self.front_stop = FrontStop.from_state(sched["front_stop"])
         fingerprint = self.attrs["packing_fingerprint"]  # of the checkpoint's initial state
         self.attrs = json.loads(ckpt["result_attrs"])
-        now = numba.get_num_threads()
-        if int(self.attrs.get("threads", now)) != now:  # resumed on other threads (run())
+        now = getattr(self, "_loop_threads", None) or numba.get_num_threads()
+        if int(self.attrs.get("threads", now)) != now:  # resumed on fewer threads (run())
             before = self.attrs.get("threads_history", str(self.attrs["threads"]))
             self.attrs["threads_history"] = f"{before},{now}"
             self.attrs["threads"] = now

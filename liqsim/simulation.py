@@ -115,6 +115,7 @@ class Simulation(CheckpointMixin):
         self.progress_label = progress_label
         # resume on this call's threads when the checkpoint ran on more (not bit for bit)
         self.threads_may_change = threads_may_change
+        self._loop_threads: int | None = None  # set by run() for such a resume
         self.callbacks: list[Callback] = []
         self.say: Callable[[str], None] = (lambda m: None) if quiet else stderr_line
         self.n_checkpoints = 0
@@ -254,12 +255,27 @@ class Simulation(CheckpointMixin):
                 return self.out_path
             ckpt = self._read_resumable(records)
             threads = int(ckpt["threads"])
-            # never more threads than the caller allows (a sweep worker's share of the
-            # cores): more would oversubscribe the machine and stall at every barrier
+            # never more threads in the time loop than the caller allows (a sweep worker's
+            # share of the cores): more would oversubscribe the machine and stall at every
+            # barrier. The set-up is rebuilt on the checkpoint's count all the same (its
+            # relaxation sums by thread count, and _restore checks it bit for bit).
             allowed = threads_before
-            if threads <= allowed:
-                numba.set_num_threads(threads)  # same thread count, same summation order
-            elif self.threads_may_change:
+            if threads > allowed and not self.threads_may_change:
+                raise LiqsimError(
+                    f"Cannot resume from `{self.checkpoint_path}` bit for bit: it ran on "
+                    f"{threads} threads, this process allows {allowed} "
+                    f"(set NUMBA_NUM_THREADS={threads})."
+                )
+            if threads > numba.config.NUMBA_NUM_THREADS:
+                raise LiqsimError(
+                    f"Cannot resume from `{self.checkpoint_path}`: it ran on {threads} "
+                    f"threads, and its set-up can only be rebuilt on as many; this process "
+                    f"has {numba.config.NUMBA_NUM_THREADS} (set NUMBA_NUM_THREADS={threads}, "
+                    "or run the sweep with fewer workers)."
+                )
+            numba.set_num_threads(threads)
+            if threads > allowed:
+                self._loop_threads = allowed
                 note = (
                     f"resuming on {allowed} thread(s), not the checkpoint's {threads}: the "
                     "summation order changes, so the run is not bit for bit an unbroken one"
@@ -269,12 +285,6 @@ class Simulation(CheckpointMixin):
                     stderr_line(f"{self.progress_label}: {note}")
                 else:
                     self.say(note)
-            else:
-                raise LiqsimError(
-                    f"Cannot resume from `{self.checkpoint_path}` bit for bit: it ran on "
-                    f"{threads} threads, this process allows {allowed} "
-                    f"(set NUMBA_NUM_THREADS={threads})."
-                )
         try:
             return self._run(records, ckpt)
         finally:
@@ -308,6 +318,8 @@ class Simulation(CheckpointMixin):
         self._wall_before = 0.0
         if ckpt is not None:
             self._restore(ckpt)
+            if self._loop_threads is not None:  # the set-up is rebuilt; the loop is capped
+                numba.set_num_threads(self._loop_threads)
         else:
             self.writer = ResultWriter(self.out_path, self.z, self.sigma0, self.attrs)
             self._record(self._first)

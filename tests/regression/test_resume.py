@@ -205,24 +205,33 @@ def test_a_stop_requested_in_the_sample_that_ends_an_event_stops_at_that_sample(
     assert_same_result(_fields(straight), _fields(out))
 
 
-def _interrupt_on(threads: int, out) -> None:
-    """An hpp run on `threads` numba threads, interrupted after 3 samples (a checkpoint)."""
+def _interrupt_on(threads: int, out, mode: str = "dpp") -> None:
+    """A run on `threads` numba threads, interrupted after 3 samples (a checkpoint)."""
     numba.set_num_threads(threads)
-    sim = Simulation(_spec("hpp"), out, quiet=True)
+    sim = Simulation(_spec(mode), out, quiet=True)
     sim.add_callback(_signal_after(3))
     with pytest.raises(Interrupted):
         sim.run()
 
 
-def _resume_seeing_threads(out) -> set[int]:
-    """Resume as a sweep does; the numba thread counts the run's samples saw."""
+def _resume_seeing_threads(out, mode: str = "dpp") -> tuple[int, set[int]]:
+    """Resume as a sweep does: the numba threads of the set-up's rebuild, and those the
+    run's samples saw."""
     seen: list[int] = []
     sim = Simulation(
-        _spec("hpp"), out, quiet=True, resume=True, progress_label="s18", threads_may_change=True
+        _spec(mode), out, quiet=True, resume=True, progress_label="s18", threads_may_change=True
     )
+    setup = sim.setup
+    at_setup: list[int] = []
+
+    def spied(*args, **kwargs):
+        at_setup.append(numba.get_num_threads())
+        return setup(*args, **kwargs)
+
+    sim.setup = spied
     sim.add_callback(Callback("threads", lambda s: seen.append(numba.get_num_threads())))
     sim.run()
-    return set(seen)
+    return at_setup[0], set(seen)
 
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
@@ -236,9 +245,11 @@ def test_a_resume_never_uses_more_threads_than_its_caller_allows(tmp_path, capsy
         _interrupt_on(2, out)
         numba.set_num_threads(1)  # what limit_threads does in a two-worker sweep
         with pytest.raises(LiqsimError, match="it ran on 2 threads, this process allows 1"):
-            Simulation(_spec("hpp"), out, quiet=True, resume=True).run()
+            Simulation(_spec("dpp"), out, quiet=True, resume=True).run()
         capsys.readouterr()
-        assert _resume_seeing_threads(out) == {1}
+        # the set-up is rebuilt as it was built (its relaxation sums by thread count, and
+        # the restore checks it bit for bit; a 2,000-grain layer differs), the loop capped
+        assert _resume_seeing_threads(out) == (2, {1})
         assert numba.get_num_threads() == 1  # the caller's setting is restored
         # the sweep's log says so, under the case's label
         assert "s18: resuming on 1 thread(s), not the checkpoint's 2" in capsys.readouterr().err
@@ -259,7 +270,7 @@ def test_a_resume_on_more_allowed_threads_keeps_the_checkpoints_count(tmp_path, 
         _interrupt_on(1, out)
         numba.set_num_threads(2)
         capsys.readouterr()
-        assert _resume_seeing_threads(out) == {1}
+        assert _resume_seeing_threads(out) == (1, {1})
         assert "resuming on" not in capsys.readouterr().err
     finally:
         numba.set_num_threads(cap)
