@@ -11,10 +11,14 @@
 # resonance"). The resolved softening of each case is in the comment after it
 # (`liqsim validate configs/scene_b.yaml --set fidelity=fast --set shaking.0.frequency=F`).
 # The cases are listed cheapest first, so a sweep spread over sittings finishes the most cases
-# soonest. Cost: ~4.5e10 grain-steps a case at 1e-2 (s7, s18: ~45 min on 2 cores here), growing
-# as sqrt(s) to ~2 h at 0.2 (s6, s14); ~25 h for the 20 cases (`liqsim validate` estimates),
-# against ~108 h at the papers' stiffness. The packing (the papers' protocol, phi0 = 0.433) is
-# prepared once (~25 min, cached). A run before 2026-12-18 at the plain 1e-2 (s1) is stale.
+# soonest. Cost: ~4.5e10 grain-steps a case at 1e-2 (s7: 32 min on one two-thread worker here),
+# growing as sqrt(s) to ~2.0e11 at 0.2 (s6, s14); ~2.2e12 for the 20 cases, against ~108 h at
+# the papers' stiffness. Two one-thread workers run ~1.8-2e7 grain-steps/s each on this 2-core
+# machine (~4e7 in all, against 2.2-2.6e7 for one two-thread worker; docs/performance.md,
+# seventeenth sitting): ~40 min a 1e-2 case on a worker, 55 min at 0.017 (s8), ~3 h at 0.2,
+# ~17 h for the sweep.
+# The packing (the papers' protocol, phi0 = 0.433) is prepared once (~13 min, cached). Runs
+# made before a2a2928 (no source_revision: before the tangential-spring fix) are stale.
 # Run over as many sittings as it takes (two single-thread workers use 2 cores best):
 #   liqsim sweep configs/sweep_scene_b.yaml --workers 2 --resume
 base: scene_b.yaml
