@@ -416,10 +416,11 @@ def front_figure(cases: list[Case], path: Path) -> bool:
 
 
 def map_figure(cases: list[Case], path: Path) -> str | None:
-    """The u_sz/u_szC depth-time map of MAP_CASE (or of the first case run)."""
+    """The u_sz/u_szC depth-time map of MAP_CASE, or else of the case run whose pore
+    pressure came nearest to σ0 (the one most likely to show a front)."""
     drawn = [c for c in cases if c.ok and c.analysis is not None]  # a kept row has no record
     case = next((c for c in drawn if c.id == MAP_CASE), None)
-    case = case or next(iter(drawn), None)
+    case = case or max(drawn, key=lambda c: c.get("max_pressure_ratio") or 0.0, default=None)
     if case is None:
         return None
     fig, (ax,) = report_tools.figure(1, 4.0)

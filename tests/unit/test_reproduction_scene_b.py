@@ -277,3 +277,19 @@ def test_report_compares_with_the_runs_from_before_the_spring_fix(tmp_path):
     summary = analyze_dataset(ds)
     assert rows == [rows[0]] and rows[0].startswith(f"| s3 | not → {summary['classification']} |")
     assert f"– → {summary['delta_phi']:.4f}" in rows[0]
+
+
+def test_the_map_falls_back_to_the_case_nearest_to_liquefaction(tmp_path, monkeypatch):
+    """Without MAP_CASE's record the map shows the case whose P' came nearest to σ0."""
+    drawn = []
+    monkeypatch.setattr(repro, "settling_map", lambda analysis, ax: drawn.append(analysis))
+
+    def case(name, ratio):
+        c = repro.Case(name, Path(f"{name}.nc"), 4.31e-4, 3.81, status="ok")
+        c.summary, c.analysis = {"max_pressure_ratio": ratio}, name
+        return c
+
+    cases = [case("s7", 0.11), case("s8", 1.01), case("s18", 0.02)]
+    assert repro.map_figure(cases, tmp_path / "m.png") == "s8" and drawn == ["s8"]
+    cases.append(case(repro.MAP_CASE, 0.05))
+    assert repro.map_figure(cases, tmp_path / "m.png") == repro.MAP_CASE
