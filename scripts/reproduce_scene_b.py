@@ -200,22 +200,17 @@ def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> li
             except (LiqsimError, KeyError, ValueError, OSError) as exc:
                 case.status = f"unreadable ({type(exc).__name__}: {str(exc)[:80]})"
         want = float(spec.contact.softening) if spec is not None else math.nan
-        if case.ok and _other_softening(case.softening, want):
-            case.status = stale(case.softening, want)
-            case.analysis = None
-        elif case.ok and not case.summary.get("source_revision"):
-            case.status = f"stale (result file {NO_REVISION})"
-            case.analysis = None
+        if case.ok:
+            why = stale_reason(case.softening, case.summary.get("source_revision"), want)
+            if why is not None:
+                case.status, case.analysis = why, None
         if not case.ok and c.id in kept:
             row = kept[c.id]
-            if _other_softening(row.get("softening"), want):
-                if case.status == NOT_RUN:
-                    case.status = stale(row.get("softening"), want, "kept row")
-            elif not row.get("source_revision"):
-                if case.status == NOT_RUN:
-                    case.status = f"stale (kept row {NO_REVISION})"
-            else:
+            why = stale_reason(row.get("softening"), row.get("source_revision"), want, "kept row")
+            if why is None:
                 case = kept_case(case, row)
+            elif case.status == NOT_RUN:
+                case.status = why
         out.append(case)
     return out
 
@@ -225,6 +220,18 @@ def _other_softening(made: Any, want: float) -> bool:
     a file without a stored spec cannot be told stale)."""
     known = isinstance(made, float) and math.isfinite(made) and math.isfinite(want)
     return known and not math.isclose(made, want, rel_tol=1e-9)
+
+
+def stale_reason(
+    softening: Any, revision: Any, want: float, what: str = "result file"
+) -> str | None:
+    """Why a result file or kept row (`what`) cannot stand for its case, or None: made at
+    another softening than the case resolves to, or recording no source revision."""
+    if _other_softening(softening, want):
+        return stale(softening, want, what)
+    if not revision:
+        return f"stale ({what} {NO_REVISION})"
+    return None
 
 
 def stale(made: Any, want: float, what: str = "result file") -> str:
