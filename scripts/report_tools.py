@@ -1,8 +1,8 @@
 """What the reproduction reports share: paths, Markdown tables, figures, the command line.
 
-Imported by scripts/reproduce_scene_a.py, scripts/reproduce_scene_b.py and
-scripts/packing_check.py (run from the repository; they put this folder on sys.path as any
-script's folder is).
+Imported by scripts/reproduce_scene_a.py, scripts/reproduce_scene_b.py,
+scripts/packing_check.py and the front-fit studies (run from the repository; they put this
+folder on sys.path as any script's folder is).
 """
 
 from __future__ import annotations
@@ -85,6 +85,28 @@ def figure(nrows: int, height: float, width: float = 8.0, ncols: int = 1):
     FigureCanvasAgg(fig)
     axes = [fig.add_subplot(nrows, ncols, k + 1) for k in range(nrows * ncols)]
     return fig, axes
+
+
+def positive_floats(text: str) -> list[float]:
+    """argparse type: comma-separated positive numbers ("0.5,1,2")."""
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if not values or not all(math.isfinite(v) and v > 0 for v in values):
+        raise argparse.ArgumentTypeError(f"expected comma-separated positive numbers, got {text!r}")
+    return values
+
+
+def positive_int(text: str) -> int:
+    """argparse type: a whole number of at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return value
 
 
 def arguments(description: str, runs_help: str, argv: list[str] | None) -> argparse.Namespace:

@@ -676,8 +676,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "much more the swept sub-layers compacted, initial to final, than the settlement "
         "during the rise accounts for) and the settling rate during the rise over u_szC "
         "(`liqsim.analysis.study.settlement_budget`). [t_i, t_f] is the analysis' fitted "
-        "window; on these noisy fronts it moves with the fit's RMS cap, and the ratio with "
-        "it (docs/analysis.md §9, `scripts/front_fit_sensitivity.py`). Shares of each "
+        "window; on these noisy fronts the fit's RMS tolerance follows each trajectory's "
+        "noise (docs/analysis.md §9, `scripts/front_fit_sensitivity.py`). Shares of each "
         "case's settlement before t_i, during [t_i, t_f] and after t_f (to the end of the "
         "record):",
         "",

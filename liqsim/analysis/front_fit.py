@@ -19,8 +19,11 @@ class FrontFit:
 
     `status` is `ok` when a front was measured, otherwise why not: `no_front` (nothing settles
     at the threshold), `starts_at_top` (detected only within one depth window of the surface),
-    `no_steady_rise` (detected, but no window satisfies the steadiness rule) or
-    `short_record` (the event holds fewer samples or less time than one fit needs).
+    `no_steady_rise` (detected, but no window satisfies the steadiness rule, or the
+    trajectory scatters too much to be one front: `fit_noise_factor` x `noise` above
+    `fit_tolerance` sub-layers) or `short_record` (the event holds fewer samples or less time
+    than one fit needs). `noise` is the trajectory's robust noise (m, `trajectory_noise`),
+    whenever a front was detected.
     """
 
     status: str
@@ -33,6 +36,7 @@ class FrontFit:
     rms: float | None = None
     r2: float | None = None
     n_points: int = 0
+    noise: float | None = None
 
     @property
     def found(self) -> bool:
@@ -196,11 +200,15 @@ def trajectory_noise(t: np.ndarray, h: np.ndarray, lag_time: float) -> float:
     return 1.4826 * mad / math.sqrt(6.0)
 
 
-def _tolerance(t: np.ndarray, h: np.ndarray, dz: float, options: AnalysisOptions) -> float:
-    """RMS tolerance of a front fit: fit_noise_factor x the trajectory noise, clipped to
-    [0.1, fit_tolerance] sub-layers."""
-    noise = trajectory_noise(t, h, options.time_window)
-    return float(np.clip(options.fit_noise_factor * noise, 0.1 * dz, options.fit_tolerance * dz))
+def _tolerance(noise: float, dz: float, options: AnalysisOptions) -> float | None:
+    """RMS tolerance of a front fit: fit_noise_factor x the trajectory noise, at least 0.1
+    sub-layers; None above fit_tolerance sub-layers (too noisy to call any stretch steady).
+
+    The tolerance is never clipped from above: a tolerance below about twice the noise
+    rejects every long window of a steady front and keeps a short, lucky one, whose slope is
+    biased high (docs/analysis.md §9, `scripts/front_fit_noise_study.py`)."""
+    tolerance = max(options.fit_noise_factor * noise, 0.1 * dz)
+    return None if tolerance > options.fit_tolerance * dz else float(tolerance)
 
 
 def _trim_outlying_ends(
@@ -242,8 +250,9 @@ def fit_front(
     - rises by at least `min_rise` sub-layers, over at least one time window and
       `min_points` samples;
     - fits with RMS residual <= a tolerance: `fit_noise_factor` times the trajectory's own
-      noise (`trajectory_noise`), clipped to [0.1, `fit_tolerance`] sub-layers, and with
-      R² >= `fit_r2_min`;
+      noise (`trajectory_noise`), at least 0.1 sub-layers, and with R² >= `fit_r2_min`
+      (a trajectory whose tolerance would exceed `fit_tolerance` sub-layers is too noisy
+      for a fit: `no_steady_rise`);
     - rises steadily: the slopes fitted to its first, middle and last thirds each lie within
       `slope_consistency` (relative) of the whole window's slope.
 
@@ -287,7 +296,12 @@ def fit_front(
         top = np.asarray(surface, dtype=float)[inside][ok]
         near_top = (top - hh) < options.depth_window
 
-    tolerance = _tolerance(tt, hh, dz, options)
+    noise = trajectory_noise(tt, hh, options.time_window)
+    tolerance = _tolerance(noise, dz, options)
+    if tolerance is None:
+        if near_top is not None and near_top.all():
+            return FrontFit("starts_at_top", noise=noise)
+        return FrontFit("no_steady_rise", noise=noise)
     min_rise = options.min_rise * dz
     breaks = np.flatnonzero(np.diff(tt) > options.gap) + 1
     best: tuple[float, int, int] | None = None
@@ -314,8 +328,8 @@ def fit_front(
             best = (duration, i, j)
     if best is None:
         if near_top is not None and near_top.all():
-            return FrontFit("starts_at_top")
-        return FrontFit("no_steady_rise")
+            return FrontFit("starts_at_top", noise=noise)
+        return FrontFit("no_steady_rise", noise=noise)
 
     _, i, j = _trim_outlying_ends(tt, hh, best[1], best[2], 2.0 * tolerance, options.min_points)
     t_i, t_f = float(tt[i]), float(tt[j])
@@ -334,9 +348,9 @@ def fit_front(
     var = float(np.var(hh[window]))
     r2 = 1.0 - rms**2 / var if var > 0 else 0.0
     if near_top is not None and near_top[i]:
-        return FrontFit("starts_at_top")
+        return FrontFit("starts_at_top", noise=noise)
     if not slope > 0:
-        return FrontFit("no_steady_rise")
+        return FrontFit("no_steady_rise", noise=noise)
     return FrontFit(
         status="ok",
         velocity=float(slope),
@@ -348,4 +362,5 @@ def fit_front(
         rms=rms,
         r2=float(r2),
         n_points=int(window.sum()),
+        noise=noise,
     )

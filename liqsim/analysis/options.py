@@ -29,11 +29,13 @@ class AnalysisOptions:
         reaches threshold + plateau_margin (the settling region proper). This rejects the
         random crossings while the whole layer starts or stops settling at once.
     fit_tolerance : float
-        Cap (in sub-layer heights) on the RMS residual of the straight line fitted to
-        z_front(t) over the window [t_i, t_f].
+        Largest RMS tolerance (in sub-layer heights) of the straight line fitted to
+        z_front(t) over [t_i, t_f]: a trajectory so noisy that its tolerance would exceed it
+        is not measured (`no_steady_rise`) rather than fitted with a tolerance below its
+        noise, which keeps only short windows and biases the slope high.
     fit_noise_factor : float
-        The RMS tolerance is this times the trajectory's own noise (robust estimate), within
-        [0.1, fit_tolerance] sub-layers, so a clean front cannot hide a stall in its fit.
+        The RMS tolerance is this times the trajectory's own noise (robust estimate), at
+        least 0.1 sub-layers, so a clean front cannot hide a stall in its fit.
     fit_r2_min : float
         Smallest coefficient of determination of that line.
     slope_consistency : float
@@ -74,7 +76,7 @@ class AnalysisOptions:
     depth_window: float = 0.10
     threshold: float = 0.5
     plateau_margin: float = 0.15
-    fit_tolerance: float = 0.5
+    fit_tolerance: float = 5.0
     fit_noise_factor: float = 3.0
     fit_r2_min: float = 0.9
     slope_consistency: float = 0.3

@@ -167,6 +167,7 @@ def _analyze_event(
         "z_front_end": fit.z_end,
         "front_fit_rms": fit.rms,
         "front_fit_r2": fit.r2,
+        "front_noise": fit.noise,
         "stall_height": _stall_height(
             rec.time, analysis.front_height, fit, ev.end, opt.time_window
         ),

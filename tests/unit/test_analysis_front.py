@@ -132,3 +132,62 @@ def test_options_validate_and_reject_unknown_keys():
         AnalysisOptions(threshold=1.5)
     with pytest.raises(LiqsimError, match="depth_window"):
         AnalysisOptions(depth_window=-0.1)
+
+
+def _noise_study():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+    import front_fit_noise_study
+
+    return front_fit_noise_study
+
+
+@pytest.mark.parametrize("level", [0.5, 1.0, 1.5])
+def test_a_noisy_steady_front_is_fitted_over_its_whole_rise_without_bias(level):
+    # a tolerance clipped below twice the noise (the rule before: 0.5 sub-layers) kept only
+    # a short lucky window here, +26 % fast at one sub-layer of noise (docs/analysis.md §9)
+    study = _noise_study()
+    for seed in (1, 2, 3):
+        t, h = study.trajectory("steady", level, seed)
+        fit = fit_front(t, h, study.DZ, OPT)
+        assert fit.status == "ok"
+        assert fit.noise == pytest.approx(level * study.DZ, rel=0.05)
+        # 3 sigma of the velocity's seed spread at 1.5 sub-layers is about 6 %
+        assert fit.velocity == pytest.approx(study.VELOCITY, rel=0.06)
+        assert fit.velocity == pytest.approx(study.VELOCITY, abs=4 * fit.velocity_error)
+        assert fit.t_i < study.T_START + 1.0 and fit.t_f > 19.0
+
+
+def test_a_noisy_front_that_stalls_is_fitted_up_to_about_the_stall():
+    study = _noise_study()
+    t, h = study.trajectory("stall", 1.0, 4)
+    fit = fit_front(t, h, study.DZ, OPT)
+    assert fit.status == "ok"
+    # the stall is only resolved to the noise: ~2 s at 2 cm noise, 50 mm/s
+    assert study.T_STALL - 1.0 < fit.t_f < study.T_STALL + 2.5
+    assert fit.velocity == pytest.approx(study.VELOCITY, rel=0.08)
+
+
+def test_a_front_too_noisy_for_the_tolerance_cap_is_not_measured():
+    study = _noise_study()
+    t, h = study.trajectory("steady", 2.0, 1)
+    fit = fit_front(t, h, study.DZ, OPT)
+    # 3 x 2 sub-layers of noise exceeds fit_tolerance = 5: refused, not fitted short
+    assert fit.status == "no_steady_rise" and fit.velocity is None
+    assert fit.noise == pytest.approx(2.0 * study.DZ, rel=0.05)
+    loose = fit_front(t, h, study.DZ, AnalysisOptions(fit_tolerance=7.0))
+    assert loose.status == "ok"
+    assert loose.velocity == pytest.approx(study.VELOCITY, rel=0.08)
+
+
+def test_the_noise_study_prints_one_row_per_shape_and_rejects_bad_levels(capsys):
+    study = _noise_study()
+    assert study.main(["--seeds", "1", "--levels", "1"]) == 0
+    rows = capsys.readouterr().out.splitlines()[2:]
+    assert [r.split(" | ")[0] for r in rows] == ["| steady", "| stall", "| kink"]
+    with pytest.raises(SystemExit):
+        study.main(["--levels", "0,1"])
+    with pytest.raises(ValueError, match="shape"):
+        study.trajectory("wobble", 1.0, 1)
