@@ -177,8 +177,11 @@ class CheckpointMixin:
             )
         return ckpt
 
-    def _restore(self, ckpt: dict) -> None:
-        """Put the checkpointed state into the freshly set-up simulation."""
+    def _restore(self, ckpt: dict, loop_threads: int) -> None:
+        """Put the checkpointed state into the freshly set-up simulation.
+
+        `loop_threads` is the thread count the time loop will continue on; when it differs
+        from the checkpoint's, the result attributes record the change."""
         setup = ckpt["setup"]
         same = (
             np.array_equal(setup["z"], self.z)
@@ -204,7 +207,7 @@ class CheckpointMixin:
             self.front_stop = FrontStop.from_state(sched["front_stop"])
         fingerprint = self.attrs["packing_fingerprint"]  # of the checkpoint's initial state
         self.attrs = json.loads(ckpt["result_attrs"])
-        now = getattr(self, "_loop_threads", None) or numba.get_num_threads()
+        now = loop_threads
         if int(self.attrs.get("threads", now)) != now:  # resumed on fewer threads (run())
             before = self.attrs.get("threads_history", str(self.attrs["threads"]))
             self.attrs["threads_history"] = f"{before},{now}"

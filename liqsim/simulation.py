@@ -317,9 +317,10 @@ class Simulation(CheckpointMixin):
         self._wall_start = wallclock.perf_counter()
         self._wall_before = 0.0
         if ckpt is not None:
-            self._restore(ckpt)
-            if self._loop_threads is not None:  # the set-up is rebuilt; the loop is capped
-                numba.set_num_threads(self._loop_threads)
+            loop_threads = self._loop_threads or numba.get_num_threads()
+            self._restore(ckpt, loop_threads)
+            # the set-up was rebuilt on the checkpoint's count; the loop runs on the allowed
+            numba.set_num_threads(loop_threads)
         else:
             self.writer = ResultWriter(self.out_path, self.z, self.sigma0, self.attrs)
             self._record(self._first)
