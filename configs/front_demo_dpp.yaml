@@ -1,8 +1,12 @@
 # A small saturated layer (20 cm x 30 cm, ~600 grains, soft contacts k_n = 1e5 N/m)
 # liquefying under drained conditions: dpp, Γ = 0.25 (A = 0.431 mm, 12 Hz), κ0 = 6.1e-11.
 # Reproduces, qualitatively, docs/physics.md §5 A in dpp: P' reaches σ0, grains above the front
-# settle at u_terminal, and a compaction front rises from the base (`liqsim analyze` finds
-# t_i ≈ 1.7 s, t_f ≈ 3.5 s, front velocity ≈ 0.047 m/s; settling 1.02 u_terminal).
+# settle at u_terminal, and a compaction front rises from the base. 12 s: the front's rise
+# through the lower two thirds of the layer (`liqsim analyze` on two threads: t_i ≈ 2.1 s,
+# t_f ≈ 7.0 s, front velocity ≈ 0.030 m/s, 1.30 × the drained theory's with this one
+# realisation's Δφ = 0.013 ± 0.003). One 600-grain realisation measures Δφ, and with it the
+# theory's velocity, to 20-40 %: over seeds 1-3 the ratio is 1.14 on two threads, 1.12 on one
+# (docs/verification.md).
 # Cost on the 2-core machine: about 1 minute (packing preparation included once).
 name: front-demo-dpp
 seed: 1
@@ -16,5 +20,5 @@ layer:
 contact: {kn: 1.0e5, kt: 2.64e5, restitution: 0.5, friction: 0.5}
 fluid: {mode: dpp, permeability: 6.1e-11}
 shaking:
-  - {waveform: one_minus_cos, amplitude: 4.31e-4, frequency: 12.0, duration: 6.0}
+  - {waveform: one_minus_cos, amplitude: 4.31e-4, frequency: 12.0, duration: 12.0}
 output: {path: front_demo_dpp.nc, interval: 0.01}
