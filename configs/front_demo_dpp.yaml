@@ -7,7 +7,7 @@
 # realisation's Δφ = 0.013 ± 0.003). One 600-grain realisation measures Δφ, and with it the
 # theory's velocity, to 20-40 %: over seeds 1-3 the ratio is 1.14 on two threads, 1.12 on one
 # (docs/verification.md).
-# Cost on the 2-core machine: about 1 minute (packing preparation included once).
+# Cost on the 2-core machine: 1-1.5 minutes (packing preparation included once).
 name: front-demo-dpp
 seed: 1
 layer:

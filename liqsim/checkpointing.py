@@ -207,11 +207,10 @@ class CheckpointMixin:
             self.front_stop = FrontStop.from_state(sched["front_stop"])
         fingerprint = self.attrs["packing_fingerprint"]  # of the checkpoint's initial state
         self.attrs = json.loads(ckpt["result_attrs"])
-        now = loop_threads
-        if int(self.attrs.get("threads", now)) != now:  # resumed on fewer threads (run())
+        if int(self.attrs.get("threads", loop_threads)) != loop_threads:  # fewer (run())
             before = self.attrs.get("threads_history", str(self.attrs["threads"]))
-            self.attrs["threads_history"] = f"{before},{now}"
-            self.attrs["threads"] = now
+            self.attrs["threads_history"] = f"{before},{loop_threads}"
+            self.attrs["threads"] = loop_threads
         # a checkpoint from before the attribute lacks it
         self.attrs.setdefault("packing_fingerprint", fingerprint)
         # a run resumed under other code says so (files from before the attribute lack it)

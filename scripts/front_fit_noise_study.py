@@ -32,14 +32,28 @@ DT, DURATION = 0.01, 20.0
 SHAPES = ("steady", "stall", "kink")
 
 
+OLD_CAP = 0.5  # sub-layers: where the rule before 2026-12-25 clipped the tolerance
+
+
+def old_rule_options(
+    noise: float, dz: float, options: AnalysisOptions | None = None
+) -> AnalysisOptions:
+    """Options under which the default rule gives a trajectory of this noise the tolerance
+    of the rule before 2026-12-25, clip(factor x noise, 0.1, 0.5) sub-layers: the noise
+    factor lowered to 0.5 dz / noise where the old clip bound (exact, since the default
+    rule then never reaches its `fit_tolerance` limit)."""
+    options = options or AnalysisOptions()
+    if not noise > 0:  # both rules give the 0.1 sub-layer floor
+        return options
+    factor = min(options.fit_noise_factor, OLD_CAP * dz / noise)
+    return replace(options, fit_noise_factor=factor)
+
+
 def old_rule(t: np.ndarray, h: np.ndarray):
-    """The fit under the rule before this study: tolerance = clip(factor x noise, 0.1, 0.5)
-    sub-layers, emulated by lowering `fit_noise_factor` to give the clipped tolerance."""
-    options = AnalysisOptions()
+    """The fit of one synthetic trajectory under the rule before 2026-12-25."""
     ok = np.isfinite(h)
-    noise = trajectory_noise(t[ok], h[ok], options.time_window)
-    factor = min(options.fit_noise_factor, 0.5 * DZ / noise)
-    return fit_front(t, h, DZ, replace(options, fit_noise_factor=factor))
+    noise = trajectory_noise(t[ok], h[ok], AnalysisOptions().time_window)
+    return fit_front(t, h, DZ, old_rule_options(noise, DZ))
 
 
 def trajectory(shape: str, noise: float, seed: int) -> tuple[np.ndarray, np.ndarray]:

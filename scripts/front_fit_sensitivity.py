@@ -1,13 +1,14 @@
 """How the fitted front velocity of real runs depends on the fit's RMS tolerance rule
 (docs/analysis.md §9).
 
-For each result file, prints one markdown row: the primary event's trajectory noise (in
-sub-layers, `front_noise`), then the fit - window [t_i, t_f], front velocity and its ratio
-to the drained theory - under the rule before 2026-12-25 (the tolerance, 3 x the noise,
-clipped at 0.5 sub-layers) and under each `fit_tolerance` given (the largest tolerance
-accepted; the default is 5 sub-layers). A trajectory whose noise is below 1/6 sub-layer has
-the same fit under both rules; a noisier one is fitted with a tolerance below 3 x its noise
-by the old rule, which keeps short windows (scripts/front_fit_noise_study.py).
+For each result file, prints one markdown row for its primary event (the first with a
+front, else the first): the trajectory noise (in sub-layers, `front_noise`), then the fit -
+window [t_i, t_f], front velocity and its ratio to the drained theory - under the rule
+before 2026-12-25 (the tolerance, 3 x the noise, clipped at 0.5 sub-layers) and under each
+`fit_tolerance` given (the largest tolerance accepted; the default is 5 sub-layers). A
+trajectory whose noise is below 1/6 sub-layer has the same fit under both rules; a noisier
+one is fitted with a tolerance below 3 x its noise by the old rule, which keeps short
+windows (scripts/front_fit_noise_study.py).
 
     python scripts/front_fit_sensitivity.py FILE.nc [FILE.nc ...] [--caps 5]
 """
@@ -18,17 +19,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from front_fit_noise_study import OLD_CAP, old_rule_options
 from report_tools import positive_floats
 
 from liqsim.analysis import analyze
 from liqsim.analysis.options import AnalysisOptions
 from liqsim.analysis.record import open_result, record_from_dataset
 
-OLD_CAP = 0.5  # sub-layers: the clip of the rule before 2026-12-25
 
-
-def _cell(analysis) -> str:
-    ev = analysis.events[analysis.primary]
+def _cell(analysis, index: int) -> str:
+    ev = analysis.events[index]
     fit, ratio = ev.fit, ev.summary.get("front_velocity_ratio")
     if fit.found and ratio is not None:
         return f"[{fit.t_i:.1f}, {fit.t_f:.1f}] s, {1e3 * fit.velocity:.1f} mm/s, {ratio:.2f}"
@@ -36,24 +36,21 @@ def _cell(analysis) -> str:
 
 
 def row(path: Path, caps: list[float]) -> list[str]:
-    """One table row: the file's name, its noise, the old rule's fit and one per cap."""
+    """One table row: the file's name, the primary event's noise, and that event's fit under
+    the old rule and under each cap."""
     ds = open_result(path)
     dz = record_from_dataset(ds).dz
-    default = AnalysisOptions()
-    a0 = analyze(ds, default)
-    noise = a0.events[a0.primary].fit.noise
+    a0 = analyze(ds, AnalysisOptions())
+    if a0.primary is None or not a0.events:
+        return [path.stem, "–", "no shaking event"] + ["no shaking event" for _ in caps]
+    k = a0.primary
+    noise = a0.events[k].fit.noise
     if noise is None:  # no front detected: every rule gives the same status
-        return [path.stem, "–", _cell(a0)] + [_cell(a0) for _ in caps]
-    # the old rule, exactly: tolerance = clip(3 noise, 0.1 dz, 0.5 dz), which the default
-    # rule gives with the noise factor lowered to 0.5 dz / noise
-    factor = min(default.fit_noise_factor, OLD_CAP * dz / noise) if noise > 0 else 3.0
-    cells = [
-        path.stem,
-        f"{noise / dz:.2f}",
-        _cell(analyze(ds, AnalysisOptions(fit_noise_factor=factor))),
-    ]
+        return [path.stem, "–", _cell(a0, k)] + [_cell(a0, k) for _ in caps]
+    # the old rule, exactly for this event (its noise sets the emulated factor)
+    cells = [path.stem, f"{noise / dz:.2f}", _cell(analyze(ds, old_rule_options(noise, dz)), k)]
     for cap in caps:
-        cells.append(_cell(analyze(ds, AnalysisOptions(fit_tolerance=cap))))
+        cells.append(_cell(analyze(ds, AnalysisOptions(fit_tolerance=cap)), k))
     return cells
 
 

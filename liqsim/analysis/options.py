@@ -109,6 +109,12 @@ class AnalysisOptions:
                     f"Analysis option `{name}` must be a positive number of {unit_name}, "
                     f"got {value!r}."
                 )
+        if self.fit_tolerance < 0.1:
+            raise LiqsimError(
+                "Analysis option `fit_tolerance` must be at least 0.1 sub-layer heights (the "
+                f"fit's tolerance is never below that, so a smaller limit refuses every "
+                f"front), got {self.fit_tolerance!r}."
+            )
         unit = (
             "threshold",
             "plateau_margin",

@@ -62,14 +62,15 @@ def test_front_demo_liquefies_and_the_theory_predicts_its_front_on_average(tmp_p
 
         # the theory's velocity (1 − φ0)/Δφ u_szC carries Δφ's error (20-40 % on one
         # 600-grain realisation: its sub-layers compact unequally); a run's ratio must
-        # agree with 1 within 2.5 of its own standard errors, which must be informative
+        # agree with 1 within 2.5 of its own relative standard errors, taken at 1, and
+        # those must be informative (0.25-0.28 on these three)
         ratio = summary["front_velocity_ratio"]
         rel = np.hypot(
             summary["front_velocity_theory_error"] / summary["front_velocity_theory"],
             summary["front_velocity_error"] / summary["front_velocity"],
         )
-        assert rel < 0.45
-        assert abs(ratio - 1.0) <= 2.5 * rel * ratio
+        assert rel < 0.35
+        assert abs(ratio - 1.0) <= 2.5 * rel
         ratios.append(ratio)
         errors.append(rel * ratio)
     # the papers: "a good prediction for the front velocity"; over the three realisations the

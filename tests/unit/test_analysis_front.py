@@ -191,3 +191,29 @@ def test_the_noise_study_prints_one_row_per_shape_and_rejects_bad_levels(capsys)
         study.main(["--levels", "0,1"])
     with pytest.raises(ValueError, match="shape"):
         study.trajectory("wobble", 1.0, 1)
+
+
+def test_the_old_rule_emulation_gives_the_old_clipped_tolerance():
+    from liqsim.analysis.front_fit import _tolerance
+
+    study = _noise_study()
+    dz = study.DZ
+    for noise in (0.0, 0.001, 0.004, 0.01, 0.05):
+        old = float(np.clip(3.0 * noise, 0.1 * dz, study.OLD_CAP * dz))
+        assert _tolerance(noise, dz, study.old_rule_options(noise, dz)) == pytest.approx(old)
+    # the default rule: 3 sigma, unclipped, floored at 0.1 sub-layers, refused above the limit
+    assert _tolerance(0.01, dz, OPT) == pytest.approx(0.03)
+    assert _tolerance(0.0, dz, OPT) == pytest.approx(0.1 * dz)
+    assert _tolerance(0.04, dz, OPT) is None
+    with pytest.raises(LiqsimError, match="fit_tolerance"):
+        AnalysisOptions(fit_tolerance=0.05)
+
+
+def test_analyze_reports_each_events_front_noise():
+    from liqsim.analysis import analyze
+
+    ds = make_dataset(Scenario(noise=0.5, seed=2))
+    event = analyze(ds).events[0]
+    assert event.fit.found
+    assert event.summary["front_noise"] == event.fit.noise
+    assert 0 < event.fit.noise < 0.5 * Scenario().dz
