@@ -559,28 +559,32 @@ def agreement(cases: list[Case]) -> list[str]:
     ratios, bal, settle = ([v for c in done if (v := c.get(k)) is not None] for k in RATIO_KEYS)
     in_band = sum(FRONT_RATIO[0] <= r <= FRONT_RATIO[1] for r in ratios)
     bal_ok = sum(c.summary.get("delta_phi_consistent") is True for c in done)
+
+    def span(values: list[float], spec: str = ".2f") -> str:
+        lo, hi = format(min(values), spec), format(max(values), spec)
+        return lo if lo == hi else f"{lo}–{hi}"
+
     lines = [
         f"- **Liquefaction beyond the near field** (the paper: drained liquefaction at low "
         f"PGA, far from the source): {len(liq)} of {len(done)} cases run are classified "
         "liquefied "
-        f"(Γ {min(c.get('gamma') or 0 for c in done):.3f}–"
-        f"{max(c.get('gamma') or 0 for c in done):.3f}).",
+        f"(Γ {span([c.get('gamma') or 0 for c in done], '.3f')}).",
     ]
     if ratios:
         lines.append(
             f"- **Front velocity against the theory** u_front = (1 − φ0)/(φ0 − φc) u_szC "
-            f"(docs/physics.md §4): front_velocity_ratio {min(ratios):.2f}–{max(ratios):.2f}, "
+            f"(docs/physics.md §4): front_velocity_ratio {span(ratios)}, "
             f"{in_band} of {len(ratios)} within {FRONT_RATIO[0]}–{FRONT_RATIO[1]}."
         )
     if bal:
         lines.append(
             f"- **Δφ against the mass balance** Δφ_balance = (1 − φ0) s / rise: ratio "
-            f"{min(bal):.2f}–{max(bal):.2f}, {bal_ok} of {len(bal)} within ±25%."
+            f"{span(bal)}, {bal_ok} of {len(bal)} within ±25%."
         )
     if settle:
         lines.append(
             f"- **Settlement at u_szC** (the paper: linear settlement at ≈ u_szC): settling "
-            f"velocity / u_szC {min(settle):.2f}–{max(settle):.2f}."
+            f"velocity / u_szC {span(settle)}."
         )
     return lines
 
