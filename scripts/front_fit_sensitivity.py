@@ -41,7 +41,7 @@ def row(path: Path, caps: list[float]) -> list[str]:
     ds = open_result(path)
     dz = record_from_dataset(ds).dz
     a0 = analyze(ds, AnalysisOptions())
-    if a0.primary is None or not a0.events:
+    if a0.primary is None:  # no shaking event
         return [path.stem, "–", "no shaking event"] + ["no shaking event" for _ in caps]
     k = a0.primary
     noise = a0.events[k].fit.noise
@@ -49,8 +49,9 @@ def row(path: Path, caps: list[float]) -> list[str]:
         return [path.stem, "–", _cell(a0, k)] + [_cell(a0, k) for _ in caps]
     # the old rule, exactly for this event (its noise sets the emulated factor)
     cells = [path.stem, f"{noise / dz:.2f}", _cell(analyze(ds, old_rule_options(noise, dz)), k)]
-    for cap in caps:
-        cells.append(_cell(analyze(ds, AnalysisOptions(fit_tolerance=cap)), k))
+    for cap in caps:  # the default cap's analysis is a0's
+        options = AnalysisOptions(fit_tolerance=cap)
+        cells.append(_cell(a0 if options == a0.options else analyze(ds, options), k))
     return cells
 
 

@@ -298,14 +298,12 @@ def fit_front(
 
     noise = trajectory_noise(tt, hh, options.time_window)
     tolerance = _tolerance(noise, dz, options)
-    if tolerance is None:
-        if near_top is not None and near_top.all():
-            return FrontFit("starts_at_top", noise=noise)
-        return FrontFit("no_steady_rise", noise=noise)
     min_rise = options.min_rise * dz
     breaks = np.flatnonzero(np.diff(tt) > options.gap) + 1
+    # too noisy for any steady stretch (tolerance None): no window is searched
+    segments = np.split(np.arange(tt.size), breaks) if tolerance is not None else []
     best: tuple[float, int, int] | None = None
-    for seg in np.split(np.arange(tt.size), breaks):
+    for seg in segments:
         if seg.size < options.min_points:
             continue
         stride = max(1, math.ceil(seg.size / _SEARCH_POINTS))
