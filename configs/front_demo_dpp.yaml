@@ -1,18 +1,20 @@
-# A small saturated layer (20 cm x 30 cm, ~600 grains, soft contacts k_n = 1e5 N/m)
-# liquefying under drained conditions: dpp, Γ = 0.25 (A = 0.431 mm, 12 Hz), κ0 = 6.1e-11.
-# Reproduces, qualitatively, docs/physics.md §5 A in dpp: P' reaches σ0, grains above the front
-# settle at u_terminal, and a compaction front rises from the base. 12 s: the front's rise
-# through the lower two thirds of the layer (`liqsim analyze` on two threads: t_i ≈ 2.1 s,
-# t_f ≈ 7.0 s, front velocity ≈ 0.030 m/s, 1.30 × the drained theory's with this one
-# realisation's Δφ = 0.013 ± 0.003). One 600-grain realisation measures Δφ, and with it the
-# theory's velocity, to 20-40 %: over seeds 1-3 the ratio is 1.14 on two threads, 1.12 on one
-# (docs/verification.md).
-# Cost on the 2-core machine: 1-1.5 minutes (packing preparation included once).
+# A saturated column (20 cm x 90 cm, ~1,830 grains, soft contacts k_n = 1e5 N/m) liquefying
+# under drained conditions: dpp, Γ = 0.25 (A = 0.431 mm, 12 Hz), κ0 = 6.1e-11 m². Reproduces,
+# qualitatively, docs/physics.md §5 A in dpp: P' reaches σ0, grains above the front settle at
+# u_terminal, and a compaction front rises from the base at the drained theory's velocity.
+# The column is three times scene A's height so that the front (~10 cm thick) is thin against
+# the layer, as the theory assumes: on a 0.3 m layer the front is a third of the layer, the
+# sub-layers behind it keep creeping and the top ones compact before it arrives, and one
+# realisation's front_velocity_ratio reads 0.76-1.36 (docs/verification.md). Here, 12 s,
+# seeds 1-3 on two threads: the front rises 0.08-0.27 m, ratio 1.03, 1.15, 1.13 (seed 1, the
+# default: t_i ≈ 1.3 s, t_f ≈ 11.4 s, front 0.026 m/s, Δφ = 0.012).
+# Cost on the idle 2-core machine: 2.8 min with the packing cached (158 s of time loop on two
+# threads); its preparation adds about a minute the first time.
 name: front-demo-dpp
 seed: 1
 layer:
   width: 0.2
-  height: 0.3
+  height: 0.9
   # sedimented at the run's friction: a looser packing than the papers' phi0 = 0.434, which
   # compacts within the demo's seconds (docs/packing.md)
   preparation: {shake_time: 0.53, gamma: 0.12, frequency: 12.0, relax_time: 0.13,

@@ -1,5 +1,5 @@
-"""The dpp demo layer liquefies and grows a compaction front whose velocity the drained theory
-predicts on average over realisations (slow: about three minutes)."""
+"""The dpp demo column liquefies and grows a compaction front whose velocity the drained theory
+predicts, on each of three realisations (slow: about ten minutes)."""
 
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ def _demo(tmp_path: Path, seed: int) -> tuple[dict, Path]:
 
 
 @pytest.mark.slow
-def test_front_demo_liquefies_and_the_theory_predicts_its_front_on_average(tmp_path):
+def test_front_demo_liquefies_and_the_theory_predicts_its_front(tmp_path):
     ratios, errors = [], []
     for seed in SEEDS:
         summary, path = _demo(tmp_path, seed)
@@ -60,20 +60,17 @@ def test_front_demo_liquefies_and_the_theory_predicts_its_front_on_average(tmp_p
         assert summary["delta_phi"] == pytest.approx(balance, rel=0.25)
         assert summary["delta_phi_consistent"] is True
 
-        # the theory's velocity (1 − φ0)/Δφ u_szC carries Δφ's error (20-40 % on one
-        # 600-grain realisation: its sub-layers compact unequally); a run's ratio must
-        # agree with 1 within 2.5 of its own relative standard errors, taken at 1, and
-        # those must be informative (0.25-0.28 on these three)
+        # the papers: "a good prediction for the front velocity"; issue 11 asks for a
+        # front_velocity_ratio within 0.8-1.25, here on each realisation (docs/verification.md:
+        # 1.03, 1.15, 1.13 on two threads). The ratio's own error is printed, not asserted:
+        # Δφ's standard error over the swept sub-layers is 30-37 % on this narrow column,
+        # while the three realisations scatter by ±6 %
         ratio = summary["front_velocity_ratio"]
         rel = np.hypot(
             summary["front_velocity_theory_error"] / summary["front_velocity_theory"],
             summary["front_velocity_error"] / summary["front_velocity"],
         )
-        assert rel < 0.35
-        assert abs(ratio - 1.0) <= 2.5 * rel
+        assert 0.8 <= ratio <= 1.25
         ratios.append(ratio)
         errors.append(rel * ratio)
-    # the papers: "a good prediction for the front velocity"; over the three realisations the
-    # mean ratio lies within 0.8-1.25 (docs/verification.md: 1.14 on two threads)
     print("ratios", ratios, "errors", errors)
-    assert 0.8 <= float(np.mean(ratios)) <= 1.25
