@@ -3,11 +3,12 @@
 # qualitatively, docs/physics.md §5 A in dpp: P' reaches σ0, grains above the front settle at
 # u_terminal, and a compaction front rises from the base at the drained theory's velocity.
 # The column is three times scene A's height so that the front (~10 cm thick) is thin against
-# the layer, as the theory assumes: on a 0.3 m layer the front is a third of the layer, the
-# sub-layers behind it keep creeping and the top ones compact before it arrives, and one
-# realisation's front_velocity_ratio reads 0.76-1.36 (docs/verification.md). Here, 12 s,
-# seeds 1-3 on two threads: the front rises 0.08-0.27 m, ratio 1.03, 1.15, 1.13 (seed 1, the
-# default: t_i ≈ 1.3 s, t_f ≈ 11.4 s, front 0.026 m/s, Δφ = 0.012).
+# the layer, as the theory assumes: on a 0.3 m layer the front is a third of the layer and the
+# top sub-layers compact before it arrives, and the ratio averaged 1.13 over six realisations
+# (0.90 over three at 0.8 m width). Here, 12 s: 1.05 over six (seeds 1-3, one and two
+# threads; s.d. 0.19, 0.81-1.30: one 20 cm realisation measures Δφ to ~30 %). The default
+# (seed 1, two threads): t_i ≈ 1.4 s, t_f ≈ 11.4 s, front 0.026 m/s, Δφ = 0.012, ratio 1.03
+# (docs/verification.md).
 # Cost on the idle 2-core machine: 2.8 min with the packing cached (158 s of time loop on two
 # threads); its preparation adds about a minute the first time.
 name: front-demo-dpp
