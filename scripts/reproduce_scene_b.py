@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 import report_tools
+from matplotlib.ticker import NullFormatter
 
 from liqsim import __version__
 from liqsim.analysis import analyze
@@ -391,6 +392,8 @@ def delta_phi_figure(cases: list[Case], path: Path) -> tuple[Any, Any]:
             ax.legend(fontsize="small")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        # a range under a decade labels its minor ticks too, and they overlap: major only
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(label)
         ax.set_ylabel("Δφ = φ0 − φc")
     fig.savefig(path, dpi=90)
@@ -665,7 +668,13 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
             "input of `model: front` (`front.calibration`, docs/front_model.md).",
             "",
         ]
-    if fit_sp is not None:
+    if fit_sp is None and (out_dir / FIGURES[0]).exists():
+        lines += [
+            "- **Δφ against seismic power**: the cases with a measured Δφ are drawn below; the "
+            "power law the paper fits (and `model: front` calibrates from) needs at least 3.",
+            "",
+        ]
+    if (out_dir / FIGURES[0]).exists():
         lines += [f"![Δφ against Sp and e]({FIGURES[0]})", ""]
     if has_front:
         lines += [f"![inverse front velocity against Δφ]({FIGURES[1]})", ""]
