@@ -367,11 +367,12 @@ def _power_fit(x: np.ndarray, y: np.ndarray):
         return None
 
 
-def delta_phi_figure(cases: list[Case], path: Path) -> tuple[Any, Any]:
-    """Δφ against Sp and against e, log-log, with the fitted power laws."""
+def delta_phi_figure(cases: list[Case], path: Path) -> tuple[bool, Any, Any]:
+    """Δφ against Sp and against e, log-log, with the fitted power laws: whether it was drawn
+    (two cases with a Δφ suffice) and the two fits (None below three)."""
     done = [c for c in cases if c.get("delta_phi") is not None and c.get("seismic_power")]
     if len(done) < 2:
-        return None, None
+        return False, None, None
     sp = np.array([c.get("seismic_power") for c in done])
     e = np.array([c.get("energy_density") for c in done])
     dphi = np.array([c.get("delta_phi") for c in done])
@@ -397,7 +398,7 @@ def delta_phi_figure(cases: list[Case], path: Path) -> tuple[Any, Any]:
         ax.set_xlabel(label)
         ax.set_ylabel("Δφ = φ0 − φc")
     fig.savefig(path, dpi=90)
-    return fits[0], fits[1]
+    return True, fits[0], fits[1]
 
 
 def front_figure(cases: list[Case], path: Path) -> bool:
@@ -599,7 +600,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         (out_dir / name).unlink(missing_ok=True)
     cases = collect(runs_dir, read_kept(out_dir / SUMMARY_CSV))
     write_summary(cases, out_dir / SUMMARY_CSV)
-    fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
+    has_delta_phi, fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
     has_front = front_figure(cases, out_dir / FIGURES[1])
     map_case = map_figure(cases, out_dir / FIGURES[2])
     done = [c for c in cases if c.ok]
@@ -668,13 +669,13 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
             "input of `model: front` (`front.calibration`, docs/front_model.md).",
             "",
         ]
-    if fit_sp is None and (out_dir / FIGURES[0]).exists():
+    if has_delta_phi and fit_sp is None:
         lines += [
             "- **Δφ against seismic power**: the cases with a measured Δφ are drawn below; the "
             "power law the paper fits (and `model: front` calibrates from) needs at least 3.",
             "",
         ]
-    if (out_dir / FIGURES[0]).exists():
+    if has_delta_phi:
         lines += [f"![Δφ against Sp and e]({FIGURES[0]})", ""]
     if has_front:
         lines += [f"![inverse front velocity against Δφ]({FIGURES[1]})", ""]
