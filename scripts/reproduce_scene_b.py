@@ -36,10 +36,16 @@ from liqsim.analysis import analyze
 from liqsim.analysis.figures import settling_map
 from liqsim.analysis.interior import start_pressure_ratio
 from liqsim.analysis.record import open_result, parse_config
-from liqsim.analysis.study import SettlementBudget, settlement_budget
+from liqsim.analysis.study import (
+    CycleResponse,
+    SettlementBudget,
+    cycle_response,
+    settlement_budget,
+)
 from liqsim.errors import LiqsimError
 from liqsim.front.calibration import fit_delta_phi
 from liqsim.output.packing_io import read_packing
+from liqsim.scales import GRAVITY
 from liqsim.sweep.columns import SUMMARY_FIELDS
 from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
@@ -102,6 +108,7 @@ class Case:
     analysis: Any = None
     budget: SettlementBudget | None = None  # settlement before / during / after the front
     start_ratio: float | None = None  # largest interior P'/σ0 at t = 0 (the fluid fill)
+    cycles: CycleResponse | None = None  # the first shaking cycles (threshold_section)
     source: str = "file"  # or KEPT: read back from the committed summary row
 
     @property
@@ -186,6 +193,7 @@ def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> li
                 case.summary = dict(case.analysis.summary)
                 case.budget = budget_of(case.analysis)
                 case.start_ratio = start_pressure_ratio(case.analysis.record)
+                case.cycles = first_cycles(case, float(ds.attrs.get("event_start", 0.0)))
                 case.wall_seconds = float(ds.attrs.get("wall_seconds", math.nan))
                 case.threads = int(ds.attrs.get("threads", 0)) or None
                 steps = float(ds.attrs.get("steps", math.nan))
@@ -214,6 +222,93 @@ def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> li
                 case.status = why
         out.append(case)
     return out
+
+
+CYCLES = 4  # shaking cycles the threshold table follows
+GROWTH = 1.2  # a stress ratio or amplification this much larger in the last cycle: growing
+MU_A = 0.25  # μ_a ≈ μ/2 with μ = 0.5 (docs/physics.md §4)
+
+
+def first_cycles(case: Case, t_start: float) -> CycleResponse | None:
+    """`cycle_response` over the case's first CYCLES cycles of shaking."""
+    gamma = case.amplitude * (2 * math.pi * case.frequency) ** 2 / GRAVITY
+    if case.analysis is None or not math.isfinite(gamma):
+        return None
+    return cycle_response(case.analysis.record, case.frequency, gamma, t_start, CYCLES)
+
+
+def yielding(r: CycleResponse) -> str | None:
+    """How the first cycles show the layer giving way, or None: the stress ratio reaching
+    μ_a (the hpp yield of docs/physics.md §4), or the stress ratio or the top's
+    amplification growing by GROWTH from the first cycle to the last (a layer that softens
+    under its own rising pore pressure)."""
+    if np.nanmax(r.stress_ratio) >= MU_A:
+        return "reaches μ_a"
+    if r.stress_ratio.size > 1 and (
+        r.stress_ratio[-1] > GROWTH * r.stress_ratio[0]
+        or r.amplification[-1] > GROWTH * r.amplification[0]
+    ):
+        return "grows"
+    return None
+
+
+def threshold_section(cases: list[Case]) -> list[str]:
+    """The first cycles of each case: the ratio the shaking mobilises, and whether it grows."""
+    measured = [c for c in cases if c.cycles is not None]
+    if not measured:
+        return []
+
+    def series(values: np.ndarray, spec: str) -> str:
+        return " → ".join(format(v, spec) if math.isfinite(v) else "–" for v in values)
+
+    rows = [
+        [
+            c.id, fmt(c.get("gamma"), ".3f"), f"{c.frequency:g}",
+            str(c.summary.get("classification")), f"{c.cycles.rigid_ratio:.3f}",
+            series(c.cycles.stress_ratio, ".3f"), series(c.cycles.amplification, ".2f"),
+            series(c.cycles.pressure_ratio, ".2f"), yielding(c.cycles) or "no",
+        ]
+        for c in measured
+    ]  # fmt: skip
+    grew = [c for c in measured if yielding(c.cycles)]
+    liquefied = [c for c in measured if c.summary.get("liquefied")]
+    agree = sum(bool(yielding(c.cycles)) == bool(c.summary.get("liquefied")) for c in measured)
+    lines = [
+        "## The threshold, cycle by cycle",
+        "",
+        "A rigid column shaken at Γ carries τ/σ0 = Γ ρ_s/(ρ_s − ρ_f) at every depth, and "
+        f"the hpp threshold Γc ≈ μ_a (ρ_s − ρ_f)/ρ_s is this ratio reaching μ_a ≈ {MU_A} "
+        "(docs/physics.md §4). Per shaking cycle, from the start of the shaking: the "
+        "amplitude at the shaking frequency of the contact shear stress over σ0, mean over "
+        "the interior sub-layers between a quarter and three quarters of the height; the "
+        "top interior sub-layer's u_sx amplitude over the wall's; and P'/σ0 over the same "
+        "sub-layers (`liqsim.analysis.study.cycle_response`). A case gives way in its first "
+        f"cycles when its stress ratio reaches μ_a, or when the stress ratio or the "
+        f"amplification of cycle {CYCLES} exceeds {GROWTH}× cycle 1's (it softens under its "
+        "own rising pore pressure).",
+        "",
+        *table(
+            [
+                "case",
+                "Γ",
+                "f",
+                "class",
+                "rigid τ/σ0",
+                "τ/σ0 per cycle",
+                "top / wall",
+                "P'/σ0",
+                "gives way",
+            ],
+            rows,
+        ),  # fmt: skip
+        "",
+        f"{len(grew)} of {len(measured)} cases give way in their first {CYCLES} cycles "
+        f"({', '.join(c.id for c in grew) or 'none'})"
+        f" and {len(liquefied)} liquefy ({', '.join(c.id for c in liquefied) or 'none'}); the "
+        f"first cycles tell the outcome in {agree} of {len(measured)}.",
+        "",
+    ]
+    return lines
 
 
 def _other_softening(made: Any, want: float) -> bool:
@@ -715,6 +810,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         *off_band_lines(cases),
         "",
+        *threshold_section(cases),
         *fix_sections(cases, out_dir),
         "## Per case",
         "",

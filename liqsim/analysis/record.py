@@ -63,6 +63,8 @@ class Record:
     # the git commit that produced the file (liqsim.provenance); None in older files
     source_revision: str | None = None
     mode_attribute: str | None = None
+    # contact shear stress across each sub-layer's mid-plane (Pa); None where not read
+    shear_stress: np.ndarray | None = None
 
     @property
     def dz(self) -> float:
@@ -246,6 +248,7 @@ def record_from_dataset(ds: xr.Dataset) -> Record:
             str(ds.attrs["source_revision"]) if "source_revision" in ds.attrs else None
         ),
         mode_attribute=str(ds.attrs["mode"]) if "mode" in ds.attrs else None,
+        shear_stress=tz("shear_stress"),
     )
 
 

@@ -6,6 +6,7 @@ import csv
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from synthetic import Scenario, make_dataset
 
@@ -293,3 +294,15 @@ def test_the_map_falls_back_to_the_case_nearest_to_liquefaction(tmp_path, monkey
     assert repro.map_figure(cases, tmp_path / "m.png") == "s8" and drawn == ["s8"]
     cases.append(case(repro.MAP_CASE, 0.05))
     assert repro.map_figure(cases, tmp_path / "m.png") == repro.MAP_CASE
+
+
+def test_the_first_cycles_give_way_by_reaching_mu_a_or_by_growing():
+    from liqsim.analysis.study import CycleResponse
+
+    def cycles(stress, amp):
+        return CycleResponse(np.array(stress), np.array(amp), np.zeros(len(stress)), 0.16)
+
+    assert repro.yielding(cycles([0.46, 0.79, 0.05], [1.5, 2.3, 0.0])) == "reaches μ_a"
+    assert repro.yielding(cycles([0.17, 0.21, 0.23], [1.2, 1.5, 1.8])) == "grows"
+    assert repro.yielding(cycles([0.17, 0.17, 0.18], [1.08, 1.5, 1.8])) == "grows"
+    assert repro.yielding(cycles([0.17, 0.17, 0.18], [1.08, 1.10, 1.10])) is None
