@@ -16,9 +16,10 @@
 # the papers' stiffness. Two one-thread workers run ~1.8-2e7 grain-steps/s each on this 2-core
 # machine (~4e7 in all, against 2.2-2.6e7 for one two-thread worker; docs/performance.md,
 # seventeenth sitting): measured 32-57 min a 1e-2 case (s7, s18), 55-74 min at 0.017 (s8,
-# s9, s17), 105 min at 0.024 (s20) and 98-118 min at 0.034 (s1, s16, s19) on a one-thread
-# worker that shared the machine with other runs; steps grow as sqrt(s), so ~3.5 h at 0.2,
-# and ~18 h for the 11 cases left after the 2026-12-25 06:20 sitting.
+# s9, s17), 105 min at 0.024 (s20), 98-118 min at 0.034 (s1, s16, s19) and 90-101 min at
+# 0.05 (s15, s10) on a one-thread worker that shared the machine with other runs; steps grow
+# as sqrt(s), so ~3 h at 0.2, and ~21 worker-hours (~11 h on two workers) for the 9 cases
+# left after the 2026-12-25 08:10 sitting.
 # The packing (the papers' protocol, phi0 = 0.433) is prepared once (~13 min, cached). Runs
 # made before a2a2928 (no source_revision: before the tangential-spring fix) are stale.
 # Run over as many sittings as it takes (two single-thread workers use 2 cores best):

@@ -224,6 +224,8 @@ def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> li
     return out
 
 
+# cases whose shaking a paper reports as liquefying this layer (docs/physics.md §5 C)
+PAPER_LIQUEFIED = {"s10": "scene C's low-Sp event (the 2023 manuscript: 6.59 Hz, 0.0431 cm)"}
 CYCLES = 4  # shaking cycles the threshold table follows
 GROWTH = 1.2  # a stress ratio or amplification this much larger in the last cycle: growing
 MU_A = 0.25  # μ_a ≈ μ/2 with μ = 0.5 (docs/physics.md §4)
@@ -684,6 +686,18 @@ def agreement(cases: list[Case]) -> list[str]:
         lines.append(
             f"- **Settlement at u_szC** (the paper: linear settlement at ≈ u_szC): settling "
             f"velocity / u_szC {span(settle)}."
+        )
+    for cid, where in PAPER_LIQUEFIED.items():
+        c = next((c for c in done if c.id == cid), None)
+        if c is None:
+            continue
+        verdict = "agrees" if c.summary.get("liquefied") else "differs"
+        lines.append(
+            f"- **A case the papers liquefy**: {where} shakes this layer as {cid} does "
+            f"(Γ {fmt(c.get('gamma'), '.3f')}, Sp {fmt(c.get('seismic_power'), '.3g')} "
+            f"J m⁻³ s⁻¹) and liquefies it; here {cid} is "
+            f"`{c.summary.get('classification')}` (max P'/σ0 "
+            f"{fmt(c.get('max_pressure_ratio'), '.2f')}): {verdict}."
         )
     return lines
 
