@@ -33,15 +33,13 @@ from matplotlib.ticker import NullFormatter
 
 from liqsim import __version__
 from liqsim.analysis import analyze
+from liqsim.analysis.cycles import CycleResponse, cycle_response
 from liqsim.analysis.figures import settling_map
+from liqsim.analysis.indicators import pressure_ratio
 from liqsim.analysis.interior import start_pressure_ratio
+from liqsim.analysis.options import AnalysisOptions
 from liqsim.analysis.record import open_result, parse_config
-from liqsim.analysis.study import (
-    CycleResponse,
-    SettlementBudget,
-    cycle_response,
-    settlement_budget,
-)
+from liqsim.analysis.study import SettlementBudget, settlement_budget
 from liqsim.errors import LiqsimError
 from liqsim.front.calibration import fit_delta_phi
 from liqsim.output.packing_io import read_packing
@@ -53,6 +51,10 @@ from liqsim.sweep.summary import read_summary
 
 REPO = report_tools.REPO
 SWEEP = "configs/sweep_scene_b.yaml"
+# Γ = 0.10 at more frequencies than the sweep's s7 and s16 (frequency_section)
+SCAN_SWEEP = "configs/sweep_scene_b_g010.yaml"
+SCAN_FROM_SWEEP = ("s7", "s16")
+SCAN_LEVEL = 0.5  # P'/σ0 at mid-depth that dates the layer giving way
 NOT_RUN = "not run"
 MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
 FRONT_RATIO = (0.8, 1.25)  # front_velocity / front_velocity_theory, as for scene A
@@ -169,11 +171,13 @@ def kept_case(case: Case, row: dict[str, Any]) -> Case:
     return case
 
 
-def collect(runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None) -> list[Case]:
+def collect(
+    runs_dir: Path, kept: dict[str, dict[str, Any]] | None = None, sweep_file: str = SWEEP
+) -> list[Case]:
     """Every case of the sweep, analysed where its result file is complete, else from its
     `kept` summary row (read_kept) where it has one."""
     kept = kept or {}
-    sweep = load_sweep(REPO / SWEEP)
+    sweep = load_sweep(REPO / sweep_file)
     out = []
     for c in sweep.cases:
         spec = c.spec
@@ -284,7 +288,7 @@ def threshold_section(cases: list[Case]) -> list[str]:
         "amplitude at the shaking frequency of the contact shear stress over σ0, mean over "
         "the interior sub-layers between a quarter and three quarters of the height; the "
         "top interior sub-layer's u_sx amplitude over the wall's; and P'/σ0 over the same "
-        "sub-layers (`liqsim.analysis.study.cycle_response`). A case gives way in its first "
+        "sub-layers (`liqsim.analysis.cycles.cycle_response`). A case gives way in its first "
         f"cycles when its stress ratio reaches μ_a, or when the stress ratio or the "
         f"amplification of cycle {CYCLES} exceeds {GROWTH}× cycle 1's (it softens under its "
         "own rising pore pressure).",
@@ -311,6 +315,77 @@ def threshold_section(cases: list[Case]) -> list[str]:
         "",
     ]
     return lines
+
+
+def first_time_at(case: Case, level: float = SCAN_LEVEL) -> float | None:
+    """The first time the smoothed P'/σ0 at mid-depth reaches `level`, or None."""
+    if case.analysis is None:
+        return None
+    record = case.analysis.record
+    if not record.pressure_available:
+        return None
+    ratio = pressure_ratio(record, AnalysisOptions())
+    j = int(np.argmin(np.abs(record.z - 0.5 * float(record.surface_height[0]))))
+    hit = np.flatnonzero(np.nan_to_num(ratio[:, j], nan=-np.inf) >= level)
+    return float(record.time[hit[0]]) if hit.size else None
+
+
+def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
+    """Γ = 0.10 across frequencies: the sweep's s7 and s16 with the scan's cases."""
+    rows_of = [c for c in cases if c.id in SCAN_FROM_SWEEP and c.cycles is not None]
+    rows_of += [c for c in scan if c.ok and c.cycles is not None]
+    if len(rows_of) < 2:
+        return []
+    rows_of.sort(key=lambda c: c.frequency)
+    rows = []
+    for c in rows_of:
+        record = c.analysis.record
+        span = float(record.time[-1])
+        when = first_time_at(c)
+        peak = c.get("max_pressure_ratio")
+        settled = float(record.settlement[-1]) * 1e3
+        rows.append([
+            c.id, f"{c.frequency:g}", f"{c.amplitude * 1e3:.3g}", fmt(c.get("gamma"), ".3f"),
+            f"{span:.0f}", fmt(c.softening, "g"),
+            " → ".join(f"{v:.2f}" for v in c.cycles.amplification),
+            " → ".join(f"{v:.2f}" for v in c.cycles.pressure_ratio),
+            yielding(c.cycles) or "no",
+            f"{when:.2f}" if when is not None else f"not in {span:.0f} s",
+            fmt(peak, ".2f"), f"{settled:.2f}",
+        ])  # fmt: skip
+    gave = [c for c in rows_of if first_time_at(c) is not None]
+    return [
+        "## Γ = 0.10 across frequencies",
+        "",
+        f"s7 and s16 shake the layer at the same Γ and part ways. `{SCAN_SWEEP}` fills in "
+        "frequencies between and above them (A = 0.10 g/(2πf)², each run until its outcome "
+        "shows). The first cycles as in the table above, and the first time the smoothed "
+        f"P'/σ0 at mid-depth reaches {SCAN_LEVEL}, with the analysis' largest mid-depth "
+        "P'/σ0 over the run (A in mm, times in s, settlement at the end of the run in mm):",
+        "",
+        *table(
+            [
+                "case",
+                "f",
+                "A",
+                "Γ",
+                "run",
+                "softening",
+                "top / wall",
+                "P'/σ0",
+                "gives way",
+                f"P'/σ0 ≥ {SCAN_LEVEL}",
+                "max P'/σ0",
+                "settlement",
+            ],
+            rows,
+        ),  # fmt: skip
+        "",
+        f"At Γ = 0.10 the layer reaches P'/σ0 ≥ {SCAN_LEVEL} at mid-depth in "
+        f"{len(gave)} of {len(rows_of)} runs "
+        f"({', '.join(f'{c.frequency:g} Hz' for c in gave) or 'none'}).",
+        "",
+    ]
 
 
 def _other_softening(made: Any, want: float) -> bool:
@@ -825,6 +900,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *off_band_lines(cases),
         "",
         *threshold_section(cases),
+        *frequency_section(cases, collect(runs_dir, sweep_file=SCAN_SWEEP)),
         *fix_sections(cases, out_dir),
         "## Per case",
         "",
@@ -873,7 +949,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"--workers must be at least 1, got {args.workers}.", file=sys.stderr)
         return 2
     if not args.report_only:
-        report_tools.run_sweeps([SWEEP], args.workers)
+        report_tools.run_sweeps([SWEEP, SCAN_SWEEP], args.workers)
     command = report_tools.shown_command("scripts/reproduce_scene_b.py", args)
     path = build_report(args.runs_dir.resolve(), args.out.resolve(), command)
     print(f"wrote {_rel(path)}")

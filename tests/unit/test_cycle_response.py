@@ -1,4 +1,4 @@
-"""The cycle-by-cycle threshold diagnostic (liqsim.analysis.study.cycle_response) on records
+"""The cycle-by-cycle threshold diagnostic (liqsim.analysis.cycles.cycle_response) on records
 whose stress, motion and pore pressure are known sines, so each number has an exact answer."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from liqsim.analysis import study
+from liqsim.analysis import cycles
 from liqsim.analysis.record import Record
 
 DZ, NZ, H0 = 0.02, 30, 0.59  # surface in sub-layer 29: interior sub-layers 2-27
@@ -54,13 +54,13 @@ def _record(stress_growth=0.0, amp_growth=0.0, pressure=0.1, ratio0=0.16, shear=
 def test_harmonic_amplitude_is_exact_for_a_sampled_sine_at_any_phase(phase):
     t = np.arange(0.0, 1.0 / FREQ + 1e-12, DT)
     y = 3.0 + 0.25 * np.sin(2 * math.pi * FREQ * t + phase)
-    assert study.harmonic_amplitude(t, y, FREQ) == pytest.approx(0.25, rel=1e-9)
-    assert study.harmonic_amplitude(t[:3], y[:3], FREQ) is None
+    assert cycles.harmonic_amplitude(t, y, FREQ) == pytest.approx(0.25, rel=1e-9)
+    assert cycles.harmonic_amplitude(t[:3], y[:3], FREQ) is None
 
 
 def test_a_steady_layer_reads_the_rigid_column_in_every_cycle():
     gamma = 0.10
-    r = study.cycle_response(_record(ratio0=gamma * 2640 / 1640), FREQ, gamma, n_cycles=4)
+    r = cycles.cycle_response(_record(ratio0=gamma * 2640 / 1640), FREQ, gamma, n_cycles=4)
     assert r.rigid_ratio == pytest.approx(gamma * 2640 / 1640)
     np.testing.assert_allclose(r.stress_ratio, r.rigid_ratio, rtol=1e-6)
     np.testing.assert_allclose(r.amplification, 1.0, rtol=1e-6)
@@ -68,13 +68,13 @@ def test_a_steady_layer_reads_the_rigid_column_in_every_cycle():
 
 
 def test_a_softening_layer_reads_its_growth_cycle_by_cycle():
-    r = study.cycle_response(_record(stress_growth=0.2, amp_growth=0.3), FREQ, 0.1, n_cycles=4)
+    r = cycles.cycle_response(_record(stress_growth=0.2, amp_growth=0.3), FREQ, 0.1, n_cycles=4)
     np.testing.assert_allclose(r.stress_ratio, 0.16 * (1 + 0.2 * np.arange(4)), rtol=1e-6)
     np.testing.assert_allclose(r.amplification, 1 + 0.3 * np.arange(4), rtol=1e-6)
 
 
 def test_only_whole_cycles_the_record_covers_and_none_without_shear_stress():
-    r = study.cycle_response(_record(), FREQ, 0.1, n_cycles=10)
+    r = cycles.cycle_response(_record(), FREQ, 0.1, n_cycles=10)
     assert r.stress_ratio.size == 6  # 1.2 s at 5 Hz
-    assert study.cycle_response(_record(shear=False), FREQ, 0.1) is None
-    assert study.cycle_response(_record(), FREQ, 0.1, band=(0.99, 1.0)) is None
+    assert cycles.cycle_response(_record(shear=False), FREQ, 0.1) is None
+    assert cycles.cycle_response(_record(), FREQ, 0.1, band=(0.99, 1.0)) is None

@@ -81,7 +81,10 @@ def test_the_command_runs_the_sweep_with_resume_then_reports(tmp_path, monkeypat
     )
     monkeypatch.setattr(repro, "build_report", lambda *a: built.append(a) or tmp_path / "r.md")
     assert repro.main(["--workers", "2", "--out", str(tmp_path)]) == 0
-    assert calls == [["-m", "liqsim", "sweep", repro.SWEEP, "--resume", "--workers", "2"]]
+    assert calls == [
+        ["-m", "liqsim", "sweep", sweep, "--resume", "--workers", "2"]
+        for sweep in (repro.SWEEP, repro.SCAN_SWEEP)
+    ]
     assert built[0][2] == "python scripts/reproduce_scene_b.py --workers 2"
     calls.clear()
     assert repro.main(["--report-only", "--out", str(tmp_path)]) == 0
@@ -297,7 +300,7 @@ def test_the_map_falls_back_to_the_case_nearest_to_liquefaction(tmp_path, monkey
 
 
 def test_the_first_cycles_give_way_by_reaching_mu_a_or_by_growing():
-    from liqsim.analysis.study import CycleResponse
+    from liqsim.analysis.cycles import CycleResponse
 
     def cycles(stress, amp):
         return CycleResponse(np.array(stress), np.array(amp), np.zeros(len(stress)), 0.16)
@@ -306,3 +309,23 @@ def test_the_first_cycles_give_way_by_reaching_mu_a_or_by_growing():
     assert repro.yielding(cycles([0.17, 0.21, 0.23], [1.2, 1.5, 1.8])) == "grows"
     assert repro.yielding(cycles([0.17, 0.17, 0.18], [1.08, 1.5, 1.8])) == "grows"
     assert repro.yielding(cycles([0.17, 0.17, 0.18], [1.08, 1.10, 1.10])) is None
+
+
+def test_the_frequency_section_dates_the_pore_pressure_of_sweep_and_scan_cases(tmp_path):
+    # a dpp front from t_i = 0.5 s: above it P' = σ0 (synthetic.Scenario), none before it
+    for folder, case in (("scene_b", "s16"), ("scene_b_g010", "f4.49")):
+        (tmp_path / "runs" / folder).mkdir(parents=True)
+        ds = make_dataset(Scenario(t_i=0.5))
+        ds.attrs["source_revision"] = "0123abc"
+        ds.to_netcdf(tmp_path / "runs" / folder / f"{case}.nc")
+    text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
+    section = text.split("## Γ = 0.10 across frequencies")[1].split("\n## ")[0]
+    rows = [line for line in section.splitlines() if line.startswith("| s16 |")
+            or line.startswith("| f4.49 |")]  # fmt: skip
+    assert len(rows) == 2
+    scan = next(c for c in repro.collect(tmp_path / "runs", sweep_file=repro.SCAN_SWEEP)
+                if c.id == "f4.49")  # fmt: skip
+    when = repro.first_time_at(scan)
+    assert 0.3 <= when <= 0.8  # the front's start, within the analysis' smoothing
+    assert f"| {when:.2f} |" in rows[1]
+    assert "in 2 of 2 runs" in section
