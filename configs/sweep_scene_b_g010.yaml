@@ -5,7 +5,7 @@
 # 3.81 Hz, where the layer gives way slowly; 2 s where it gives way within one). Read by
 # scripts/reproduce_scene_b.py ("Gamma = 0.10 across frequencies"); the layer and the
 # papers' scene B are in docs/physics.md §5. Cost on one thread here, two runs sharing the
-# machine: 5.6 min (3.81 Hz, 2 s), 9.2 min (4.49 Hz, 2 s).
+# machine: 16.6 min (3.81 Hz, 6 s), 9.2 min (4.49 Hz, 2 s), 9.8 min (6.59 Hz, 2 s).
 #   liqsim sweep configs/sweep_scene_b_g010.yaml --resume --workers 2
 base: scene_b.yaml
 out_dir: ../runs/scene_b_g010

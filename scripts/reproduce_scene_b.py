@@ -354,6 +354,15 @@ def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
             fmt(peak, ".2f"), f"{settled:.2f}",
         ])  # fmt: skip
     gave = [c for c in rows_of if first_time_at(c) is not None]
+    slow = [c for c in gave if not yielding(c.cycles)]
+    slow_line = (
+        [
+            f"{', '.join(f'{c.frequency:g} Hz' for c in slow)}: the pore pressure rises, but "
+            f"slower than the first {CYCLES} cycles' {GROWTH}× growth reads as giving way."
+        ]
+        if slow
+        else []
+    )
     return [
         "## Γ = 0.10 across frequencies",
         "",
@@ -384,6 +393,7 @@ def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
         f"At Γ = 0.10 the layer reaches P'/σ0 ≥ {SCAN_LEVEL} at mid-depth in "
         f"{len(gave)} of {len(rows_of)} runs "
         f"({', '.join(f'{c.frequency:g} Hz' for c in gave) or 'none'}).",
+        *slow_line,
         "",
     ]
 
