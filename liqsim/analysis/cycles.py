@@ -51,8 +51,6 @@ def cycle_response(
     t_start: float = 0.0,
     n_cycles: int = 3,
     band: tuple[float, float] = (0.25, 0.75),
-    grain_density: float = 2640.0,
-    fluid_density: float = 1000.0,
 ) -> CycleResponse | None:
     """Stress ratio, top amplification and pore pressure cycle by cycle at the start.
 
@@ -74,7 +72,7 @@ def cycle_response(
     Parameters
     ----------
     record : Record
-        Needs `shear_stress`.
+        Needs `shear_stress`; ρ_s and ρ_f of the rigid-column ratio come from its spec.
     frequency, gamma : float
         The shaking's frequency (Hz) and Γ = Aω²/g.
     t_start : float
@@ -83,8 +81,6 @@ def cycle_response(
         Cycles to measure.
     band : (float, float)
         Depth band of the stress ratio, as fractions of the initial surface height.
-    grain_density, fluid_density : float
-        ρ_s and ρ_f (kg/m³) of the rigid-column ratio.
 
     Returns
     -------
@@ -123,5 +119,6 @@ def cycle_response(
         press.append(float(np.nanmean(pressure[rows])) if record.pressure_available else math.nan)
     if not stress:
         return None
-    rigid = gamma * grain_density / (grain_density - fluid_density)
+    rho_s, rho_f = record.grain_density, record.fluid_density
+    rigid = gamma * rho_s / (rho_s - rho_f)
     return CycleResponse(np.array(stress), np.array(amp), np.array(press), rigid)

@@ -15,7 +15,7 @@ DZ, NZ, H0 = 0.02, 30, 0.59  # surface in sub-layer 29: interior sub-layers 2-27
 FREQ, U_WALL, DT = 5.0, 0.03, 0.01  # 20 samples a period, the result files' cadence
 
 
-def _record(stress_growth=0.0, amp_growth=0.0, pressure=0.1, ratio0=0.16, shear=True):
+def _record(stress_growth=0.0, amp_growth=0.0, pressure=0.1, ratio0=0.16, shear=True, grains=None):
     """τ/σ0 = ratio0 (1 + stress_growth k) sin ωt in cycle k, the whole column moving
     (1 + amp_growth k) times the wall, P'/σ0 = `pressure` everywhere."""
     time = np.round(np.arange(0.0, 1.2 + 0.5 * DT, DT), 12)
@@ -45,7 +45,7 @@ def _record(stress_growth=0.0, amp_growth=0.0, pressure=0.1, ratio0=0.16, shear=
         layer_height=H0,
         deborah=None,
         phi0_file=None,
-        config={"fluid": {"mode": "dpp"}},
+        config={"fluid": {"mode": "dpp"}, **({"grains": grains} if grains else {})},
         shear_stress=tau if shear else None,
     )
 
@@ -78,3 +78,8 @@ def test_only_whole_cycles_the_record_covers_and_none_without_shear_stress():
     assert r.stress_ratio.size == 6  # 1.2 s at 5 Hz
     assert cycles.cycle_response(_record(shear=False), FREQ, 0.1) is None
     assert cycles.cycle_response(_record(), FREQ, 0.1, band=(0.99, 1.0)) is None
+
+
+def test_the_rigid_ratio_takes_the_densities_of_the_spec():
+    r = cycles.cycle_response(_record(grains={"density": 2000.0}), FREQ, 0.1)
+    assert r.rigid_ratio == pytest.approx(0.1 * 2000 / 1000)
