@@ -57,7 +57,7 @@ def cycle_response(
     A rigid column shaken at Γ carries at depth d the shear stress of the grains above it,
     τ = Γ g (1 − φ) ρ_s d, against σ0 = g (1 − φ)(ρ_s − ρ_f) d: τ/σ0 = Γ ρ_s/(ρ_s − ρ_f)
     at every depth (the hpp threshold Γc ≈ μ_a (ρ_s − ρ_f)/ρ_s of docs/physics.md §4 is
-    this ratio reaching μ_a). Per cycle k, over [t_start + k/f, t_start + (k+1)/f]:
+    this ratio reaching μ_a). Per cycle k, over [t_start + k/f, t_start + (k+1)/f):
 
     - `stress_ratio`: `harmonic_amplitude` of the contact shear stress over σ0 in each
       interior sub-layer whose centre lies within `band` (fractions of the initial
@@ -104,7 +104,8 @@ def cycle_response(
     stress, amp, press = [], [], []
     for k in range(n_cycles):
         t0 = t_start + k * period
-        rows = (record.time >= t0 - 1e-9) & (record.time <= t0 + period + 1e-9)
+        # half-open [t0, t0 + 1/f): neighbouring cycles share no sample
+        rows = (record.time >= t0 - 1e-9) & (record.time < t0 + period - 1e-9)
         if record.time[-1] < t0 + period - 1e-9 or rows.sum() < 4:
             break
         t = record.time[rows]

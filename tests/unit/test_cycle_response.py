@@ -16,16 +16,25 @@ FREQ, U_WALL, DT = 5.0, 0.03, 0.01  # 20 samples a period, the result files' cad
 
 
 def _record(stress_growth=0.0, amp_growth=0.0, pressure=0.1, ratio0=0.16, shear=True, grains=None):
-    """τ/σ0 = ratio0 (1 + stress_growth k) sin ωt in cycle k, the whole column moving
-    (1 + amp_growth k) times the wall, P'/σ0 = `pressure` everywhere."""
+    """Inside the depth band (z in [0.25, 0.75] H: sub-layers 7-21) τ/σ0 =
+    ratio0 (1 + stress_growth k) cos ωt in cycle k and P'/σ0 = `pressure`; outside it ten
+    times that ratio and P'/σ0 = 0.9. The top interior sub-layer (27) moves
+    (1 + amp_growth k) times the wall, every other one half the wall. A cosine peaks at the
+    cycle boundaries, so a window that took the next cycle's first sample would misread a
+    growing amplitude; one τ sample is NaN."""
     time = np.round(np.arange(0.0, 1.2 + 0.5 * DT, DT), 12)
     z = (np.arange(NZ) + 0.5) * DZ
     omega = 2 * math.pi * FREQ
     cycle = np.floor(time * FREQ + 1e-9)
-    wall_u = U_WALL * np.sin(omega * time)
+    wall_u = U_WALL * np.cos(omega * time)
     sigma0 = 9000.0 * (H0 - z).clip(min=0.0)
-    tau = (ratio0 * (1 + stress_growth * cycle) * np.sin(omega * time))[:, None] * sigma0
-    u_sx = ((1 + amp_growth * cycle) * wall_u)[:, None] * np.ones(NZ)
+    band = (z >= 0.25 * H0) & (z <= 0.75 * H0)
+    scale = np.where(band, 1.0, 10.0)
+    tau = (ratio0 * (1 + stress_growth * cycle) * np.cos(omega * time))[:, None] * sigma0 * scale
+    tau[3, 10] = np.nan
+    u_sx = np.outer(0.5 * wall_u, np.ones(NZ))
+    u_sx[:, 27] = (1 + amp_growth * cycle) * wall_u
+    p_ratio = np.where(band, pressure, 0.9)
     zeros = np.zeros((time.size, NZ))
     return Record(
         time=time,
@@ -33,9 +42,9 @@ def _record(stress_growth=0.0, amp_growth=0.0, pressure=0.1, ratio0=0.16, shear=
         u_sx=u_sx,
         u_sz=zeros,
         porosity=np.full((time.size, NZ), 0.434),
-        pressure=pressure * np.ones((time.size, 1)) * sigma0,
+        pressure=np.ones((time.size, 1)) * (p_ratio * sigma0),
         sigma0=sigma0,
-        wall_x=-U_WALL / omega * np.cos(omega * time),
+        wall_x=U_WALL / omega * np.sin(omega * time),
         wall_u=wall_u,
         surface_height=np.full(time.size, H0),
         settlement=np.zeros(time.size),
@@ -75,7 +84,7 @@ def test_a_softening_layer_reads_its_growth_cycle_by_cycle():
 
 def test_only_whole_cycles_the_record_covers_and_none_without_shear_stress():
     r = cycles.cycle_response(_record(), FREQ, 0.1, n_cycles=10)
-    assert r.stress_ratio.size == 6  # 1.2 s at 5 Hz
+    assert r.stress_ratio.size == 6  # 1.2 s at 5 Hz (the last sample, t = 1.2 s, opens a 7th)
     assert cycles.cycle_response(_record(shear=False), FREQ, 0.1) is None
     assert cycles.cycle_response(_record(), FREQ, 0.1, band=(0.99, 1.0)) is None
 

@@ -308,24 +308,31 @@ def test_the_first_cycles_give_way_by_reaching_mu_a_or_by_growing():
     assert repro.yielding(cycles([0.46, 0.79, 0.05], [1.5, 2.3, 0.0])) == "reaches μ_a"
     assert repro.yielding(cycles([0.17, 0.21, 0.23], [1.2, 1.5, 1.8])) == "grows"
     assert repro.yielding(cycles([0.17, 0.17, 0.18], [1.08, 1.5, 1.8])) == "grows"
+    assert repro.yielding(cycles([0.17, 0.19, 0.21], [1.08, 1.08, 1.08])) == "grows"
     assert repro.yielding(cycles([0.17, 0.17, 0.18], [1.08, 1.10, 1.10])) is None
 
 
 def test_the_frequency_section_dates_the_pore_pressure_of_sweep_and_scan_cases(tmp_path):
-    # a dpp front from t_i = 0.5 s: above it P' = σ0 (synthetic.Scenario), none before it
+    # dpp fronts from t_i (synthetic.Scenario): above a front P' = σ0, none before it
+    starts = {"s16": 0.5, "f4.49": 1.5}
     for folder, case in (("scene_b", "s16"), ("scene_b_g010", "f4.49")):
         (tmp_path / "runs" / folder).mkdir(parents=True)
-        ds = make_dataset(Scenario(t_i=0.5))
+        ds = make_dataset(Scenario(t_i=starts[case]))
         ds.attrs["source_revision"] = "0123abc"
         ds.to_netcdf(tmp_path / "runs" / folder / f"{case}.nc")
     text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
     section = text.split("## Γ = 0.10 across frequencies")[1].split("\n## ")[0]
-    rows = [line for line in section.splitlines() if line.startswith("| s16 |")
-            or line.startswith("| f4.49 |")]  # fmt: skip
-    assert len(rows) == 2
-    scan = next(c for c in repro.collect(tmp_path / "runs", sweep_file=repro.SCAN_SWEEP)
-                if c.id == "f4.49")  # fmt: skip
-    when = repro.first_time_at(scan)
-    assert 0.3 <= when <= 0.8  # the front's start, within the analysis' smoothing
-    assert f"| {when:.2f} |" in rows[1]
+    rows = {line.split("|")[1].strip(): line for line in section.splitlines()
+            if line.startswith(("| s16 |", "| f4.49 |"))}  # fmt: skip
+    assert set(rows) == {"s16", "f4.49"}
+    found = {
+        c.id: c
+        for sweep in (repro.SWEEP, repro.SCAN_SWEEP)
+        for c in repro.collect(tmp_path / "runs", sweep_file=sweep)
+        if c.id in starts
+    }
+    for case, start in starts.items():
+        when = repro.first_time_at(found[case])
+        assert start - 0.2 <= when <= start + 0.3  # the front's start, within the smoothing
+        assert f"| {when:.2f} |" in rows[case]
     assert "in 2 of 2 runs" in section
