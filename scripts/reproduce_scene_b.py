@@ -39,11 +39,10 @@ from liqsim.analysis.indicators import pressure_ratio
 from liqsim.analysis.interior import start_pressure_ratio
 from liqsim.analysis.options import AnalysisOptions
 from liqsim.analysis.record import open_result, parse_config
-from liqsim.analysis.study import SettlementBudget, settlement_budget
+from liqsim.analysis.study import SettlementBudget, midlayer_index, settlement_budget
 from liqsim.errors import LiqsimError
 from liqsim.front.calibration import fit_delta_phi
 from liqsim.output.packing_io import read_packing
-from liqsim.scales import GRAVITY
 from liqsim.sweep.columns import SUMMARY_FIELDS
 from liqsim.sweep.results import is_complete
 from liqsim.sweep.spec import load_sweep
@@ -236,9 +235,12 @@ MU_A = 0.25  # μ_a ≈ μ/2 with μ = 0.5 (docs/physics.md §4)
 
 
 def first_cycles(case: Case, t_start: float) -> CycleResponse | None:
-    """`cycle_response` over the case's first CYCLES cycles of shaking."""
-    gamma = case.amplitude * (2 * math.pi * case.frequency) ** 2 / GRAVITY
-    if case.analysis is None or not math.isfinite(gamma):
+    """`cycle_response` over the case's first CYCLES cycles of shaking, at the Γ the
+    analysis measured from the file's shaking."""
+    if case.analysis is None:
+        return None
+    gamma = case.analysis.summary.get("gamma")
+    if not isinstance(gamma, float) or not math.isfinite(gamma):
         return None
     return cycle_response(case.analysis.record, case.frequency, gamma, t_start, CYCLES)
 
@@ -327,7 +329,7 @@ def first_time_at(case: Case, level: float = SCAN_LEVEL) -> float | None:
     if not record.pressure_available:
         return None
     ratio = pressure_ratio(record, AnalysisOptions())
-    j = int(np.argmin(np.abs(record.z - 0.5 * float(record.surface_height[0]))))
+    j = midlayer_index(record)
     hit = np.flatnonzero(np.nan_to_num(ratio[:, j], nan=-np.inf) >= level)
     return float(record.time[hit[0]]) if hit.size else None
 
@@ -339,11 +341,12 @@ def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
     if len(rows_of) < 2:
         return []
     rows_of.sort(key=lambda c: c.frequency)
+    when_of = {c.id: first_time_at(c) for c in rows_of}
     rows = []
     for c in rows_of:
         record = c.analysis.record
         span = float(record.time[-1])
-        when = first_time_at(c)
+        when = when_of[c.id]
         peak = c.get("max_pressure_ratio")
         settled = float(record.settlement[-1]) * 1e3
         rows.append([
@@ -354,7 +357,7 @@ def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
             f"{when:.2f}" if when is not None else f"not in {span:.0f} s",
             fmt(peak, ".2f"), f"{settled:.2f}",
         ])  # fmt: skip
-    gave = [c for c in rows_of if first_time_at(c) is not None]
+    gave = [c for c in rows_of if when_of[c.id] is not None]
     slow = [c for c in gave if not yielding(c.cycles)]
     slow_line = (
         [

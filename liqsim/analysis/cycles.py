@@ -91,10 +91,10 @@ def cycle_response(
     if record.shear_stress is None or frequency <= 0 or n_cycles < 1:
         return None
     height = float(record.surface_height[0])
-    inside = interior_mask(record.z, height)
-    inside &= (record.z >= band[0] * height) & (record.z <= band[1] * height)
+    interior_rows = interior_mask(record.z, height)
+    inside = interior_rows & (record.z >= band[0] * height) & (record.z <= band[1] * height)
     inside &= record.sigma0 > 0
-    interior = np.flatnonzero(interior_mask(record.z, height))
+    interior = np.flatnonzero(interior_rows)
     if not inside.any() or interior.size == 0:
         return None
     top = int(interior[-1])

@@ -419,6 +419,11 @@ def initial_rate(
     return InitialRate(slope, t_from, None, "linear fit")
 
 
+def midlayer_index(record: Record) -> int:
+    """The sub-layer whose centre is nearest half the initial surface height (mid-depth)."""
+    return int(np.argmin(np.abs(record.z - 0.5 * float(record.surface_height[0]))))
+
+
 def midlayer_pressure_ratio(
     record: Record, t_start: float, t_end: float, options: AnalysisOptions | None = None
 ) -> float | None:
@@ -443,7 +448,7 @@ def midlayer_pressure_ratio(
         return None
     options = options or AnalysisOptions()
     ratio = pressure_ratio(record, options)
-    j = int(np.argmin(np.abs(record.z - 0.5 * float(record.surface_height[0]))))
+    j = midlayer_index(record)
     rows = (record.time >= t_start) & (record.time <= t_end)
     values = ratio[rows, j]
     values = values[np.isfinite(values)]
