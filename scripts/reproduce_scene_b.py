@@ -53,6 +53,9 @@ SWEEP = "configs/sweep_scene_b.yaml"
 # Γ = 0.10 at more frequencies than the sweep's s7 and s16 (frequency_section)
 SCAN_SWEEP = "configs/sweep_scene_b_g010.yaml"
 SCAN_FROM_SWEEP = ("s7", "s16")
+# Γ between s10 (0.075) and the scan's f6.59 (0.10) at one frequency (gamma_section)
+GAMMA_SWEEP = "configs/sweep_scene_b_f659.yaml"
+GAMMA_FREQUENCY = 6.59
 SCAN_LEVEL = 0.5  # P'/σ0 at mid-depth that dates the layer giving way
 NOT_RUN = "not run"
 MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
@@ -334,29 +337,41 @@ def first_time_at(case: Case, level: float = SCAN_LEVEL) -> float | None:
     return float(record.time[hit[0]]) if hit.size else None
 
 
-def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
-    """Γ = 0.10 across frequencies: the sweep's s7 and s16 with the scan's cases."""
-    rows_of = [c for c in cases if c.id in SCAN_FROM_SWEEP and c.cycles is not None]
-    rows_of += [c for c in scan if c.ok and c.cycles is not None]
-    if len(rows_of) < 2:
-        return []
-    rows_of.sort(key=lambda c: c.frequency)
-    when_of = {c.id: first_time_at(c) for c in rows_of}
+SCAN_HEADER = ["case", "f", "A", "Γ", "run", "softening", "top / wall", "P'/σ0", "gives way",
+               f"P'/σ0 ≥ {SCAN_LEVEL}", "max P'/σ0", "settlement"]  # fmt: skip
+
+
+def scan_rows(runs: list[Case]) -> tuple[list[list[str]], dict[str, float | None]]:
+    """One row per run for the scan tables (SCAN_HEADER), and the time each run's
+    mid-depth P'/σ0 first reaches SCAN_LEVEL (None: not in the run)."""
+    when_of = {c.id: first_time_at(c) for c in runs}
     rows = []
-    for c in rows_of:
-        record = c.analysis.record
-        span = float(record.time[-1])
+    for c in runs:
+        span = float(c.analysis.record.time[-1])
         when = when_of[c.id]
-        peak = c.get("max_pressure_ratio")
-        settled = float(record.settlement[-1]) * 1e3
+        settled = float(c.analysis.record.settlement[-1]) * 1e3
         rows.append([
             c.id, f"{c.frequency:g}", f"{c.amplitude * 1e3:.3g}", fmt(c.get("gamma"), ".3f"),
             f"{span:.0f}", fmt(c.softening, "g"),
             series(c.cycles.amplification, ".2f"), series(c.cycles.pressure_ratio, ".2f"),
             yielding(c.cycles) or "no",
             f"{when:.2f}" if when is not None else f"not in {span:.0f} s",
-            fmt(peak, ".2f"), f"{settled:.2f}",
+            fmt(c.get("max_pressure_ratio"), ".2f"), f"{settled:.2f}",
         ])  # fmt: skip
+    return rows, when_of
+
+
+def _scan_runs(*groups: list[Case]) -> list[Case]:
+    return [c for group in groups for c in group if c.ok and c.cycles is not None]
+
+
+def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
+    """Γ = 0.10 across frequencies: the sweep's s7 and s16 with the scan's cases."""
+    rows_of = _scan_runs([c for c in cases if c.id in SCAN_FROM_SWEEP], scan)
+    if len(rows_of) < 2:
+        return []
+    rows_of.sort(key=lambda c: c.frequency)
+    rows, when_of = scan_rows(rows_of)
     gave = [c for c in rows_of if when_of[c.id] is not None]
     slow = [c for c in gave if not yielding(c.cycles)]
     slow_line = (
@@ -376,28 +391,82 @@ def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
         f"P'/σ0 at mid-depth reaches {SCAN_LEVEL}, with the analysis' largest P'/σ0 over "
         "the layer and the run (A in mm, times in s, settlement at the end of the run in mm):",
         "",
-        *table(
-            [
-                "case",
-                "f",
-                "A",
-                "Γ",
-                "run",
-                "softening",
-                "top / wall",
-                "P'/σ0",
-                "gives way",
-                f"P'/σ0 ≥ {SCAN_LEVEL}",
-                "max P'/σ0",
-                "settlement",
-            ],
-            rows,
-        ),  # fmt: skip
+        *table(SCAN_HEADER, rows),
         "",
         f"At Γ = 0.10 the layer reaches P'/σ0 ≥ {SCAN_LEVEL} at mid-depth in "
         f"{len(gave)} of {len(rows_of)} runs "
         f"({', '.join(f'{c.frequency:g} Hz' for c in gave) or 'none'}).",
         *slow_line,
+        "",
+    ]
+
+
+def gamma_bracket(
+    runs: list[Case], when_of: dict[str, float | None]
+) -> tuple[Case | None, Case | None, bool]:
+    """Of runs sorted by Γ: the run just below the lowest Γ whose layer gave way (its
+    P'/σ0 reached SCAN_LEVEL; the highest run when none did), that lowest run, and whether
+    every run above it gave way too (the outcome is monotone in Γ)."""
+    gave = [when_of[c.id] is not None for c in runs]
+    if True not in gave:
+        return runs[-1], None, True
+    first = gave.index(True)
+    return (runs[first - 1] if first else None), runs[first], all(gave[first:])
+
+
+def gamma_section(cases: list[Case], *scans: list[Case]) -> list[str]:
+    """Γ across the threshold at GAMMA_FREQUENCY: the sweep's and the scans' runs there."""
+    rows_of = [
+        c
+        for c in _scan_runs(cases, *scans)
+        if math.isclose(c.frequency, GAMMA_FREQUENCY) and c.get("gamma") is not None
+    ]
+    if len(rows_of) < 2:
+        return []
+    rows_of.sort(key=lambda c: c.get("gamma"))
+    rows, when_of = scan_rows(rows_of)
+    held, gave, monotone = gamma_bracket(rows_of, when_of)
+    if held is not None and gave is not None:
+        g_held, g_gave = held.get("gamma"), gave.get("gamma")
+        verdict = (
+            f"At {GAMMA_FREQUENCY:g} Hz the layer gives way from Γ = {g_gave:.4f} ({gave.id}) "
+            f"and holds at Γ = {g_held:.4f} ({held.id}): the threshold lies between them, "
+            f"{g_gave / g_held - 1:.0%} apart."
+        )
+        if not monotone:
+            verdict += " Not every run above it gave way: the outcome is not monotone in Γ."
+        paper = next((c for c in rows_of if c.id in PAPER_LIQUEFIED), None)
+        if paper is not None and when_of[paper.id] is None:
+            verdict += (
+                f" The papers' event ({paper.id}, Γ = {paper.get('gamma'):.4f}) lies "
+                f"{1 - paper.get('gamma') / g_gave:.0%} below the lowest Γ that gives way here."
+            )
+    elif gave is not None:
+        verdict = f"At {GAMMA_FREQUENCY:g} Hz every run gives way (Γ ≥ {gave.get('gamma'):.4f})."
+    else:
+        verdict = f"At {GAMMA_FREQUENCY:g} Hz no run gives way (Γ ≤ {held.get('gamma'):.4f})."
+    misread = [c for c in rows_of if bool(yielding(c.cycles)) != (when_of[c.id] is not None)]
+    if misread:
+        verdict += (
+            f" The first {CYCLES} cycles' rule misreads "
+            + ", ".join(
+                f"{c.id} ({yielding(c.cycles) or 'no'}, yet "
+                f"{'gives way' if when_of[c.id] is not None else 'holds'})"
+                for c in misread
+            )
+            + "."
+        )
+    return [
+        f"## Γ across the threshold at {GAMMA_FREQUENCY:g} Hz",
+        "",
+        f"Scene C's low-Sp event shakes this layer at {GAMMA_FREQUENCY:g} Hz and Γ = 0.075 "
+        "(s10), and the papers liquefy it (docs/physics.md §5 C). The runs at that frequency "
+        f"from the sweep, `{SCAN_SWEEP}` and `{GAMMA_SWEEP}` (A = Γ g/(2πf)², each run until "
+        "its outcome shows), as in the table above:",
+        "",
+        *table(SCAN_HEADER, rows),
+        "",
+        verdict,
         "",
     ]
 
@@ -746,7 +815,10 @@ def agreement(cases: list[Case]) -> list[str]:
     if not done:
         return ["No case has been run yet."]
     liq = [c for c in done if c.summary.get("liquefied")]
-    ratios, bal, settle = ([v for c in done if (v := c.get(k)) is not None] for k in RATIO_KEYS)
+    ratios, bal = ([v for c in done if (v := c.get(k)) is not None] for k in RATIO_KEYS[:2])
+    # the paper's linear settlement at ≈ u_szC is a liquefied layer's: the cases at rest
+    # settle at ~0 and say nothing about it
+    settle = [v for c in liq if (v := c.get(RATIO_KEYS[2])) is not None]
     in_band = sum(FRONT_RATIO[0] <= r <= FRONT_RATIO[1] for r in ratios)
     bal_ok = sum(c.summary.get("delta_phi_consistent") is True for c in done)
 
@@ -774,7 +846,7 @@ def agreement(cases: list[Case]) -> list[str]:
     if settle:
         lines.append(
             f"- **Settlement at u_szC** (the paper: linear settlement at ≈ u_szC): settling "
-            f"velocity / u_szC {span(settle)}."
+            f"velocity / u_szC {span(settle)} in the {len(settle)} liquefied case(s)."
         )
     for cid, where in PAPER_LIQUEFIED.items():
         c = next((c for c in done if c.id == cid), None)
@@ -786,7 +858,13 @@ def agreement(cases: list[Case]) -> list[str]:
             f"(Γ {fmt(c.get('gamma'), '.3f')}, Sp {fmt(c.get('seismic_power'), '.3g')} "
             f"J m⁻³ s⁻¹) and liquefies it; here {cid} is "
             f"`{c.summary.get('classification')}` (max P'/σ0 "
-            f"{fmt(c.get('max_pressure_ratio'), '.2f')}): {verdict}."
+            f"{fmt(c.get('max_pressure_ratio'), '.2f')}): {verdict}"
+            + (
+                f" (where this layer's threshold lies at {GAMMA_FREQUENCY:g} Hz: "
+                f'"Γ across the threshold at {GAMMA_FREQUENCY:g} Hz" below).'
+                if verdict == "differs" and math.isclose(c.frequency, GAMMA_FREQUENCY)
+                else "."
+            )
         )
     return lines
 
@@ -797,6 +875,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
     for name in FIGURES:
         (out_dir / name).unlink(missing_ok=True)
     cases = collect(runs_dir, read_kept(out_dir / SUMMARY_CSV))
+    scan = collect(runs_dir, sweep_file=SCAN_SWEEP)
     write_summary(cases, out_dir / SUMMARY_CSV)
     has_delta_phi, fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
     has_front = front_figure(cases, out_dir / FIGURES[1])
@@ -814,8 +893,9 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         '# Scene B reproduction (Ben-Zeev et al. 2022, "beyond the near field")',
         "",
         f"Generated by `{command}` on {when} with liqsim {__version__}, from the result files "
-        f"under `{_rel(runs_dir / 'scene_b')}/` (`{SWEEP}`) and "
-        f"`{_rel(runs_dir / 'scene_b_g010')}/` (`{SCAN_SWEEP}`). Do not edit by hand: every "
+        f"under `{_rel(runs_dir / 'scene_b')}/` (`{SWEEP}`), "
+        f"`{_rel(runs_dir / 'scene_b_g010')}/` (`{SCAN_SWEEP}`) and "
+        f"`{_rel(runs_dir / 'scene_b_f659')}/` (`{GAMMA_SWEEP}`). Do not edit by hand: every "
         "number is computed from those files by `scripts/reproduce_scene_b.py`; the same "
         "numbers per case are in `scene_b_summary.csv` beside this file.",
         "",
@@ -915,7 +995,8 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *off_band_lines(cases),
         "",
         *threshold_section(cases),
-        *frequency_section(cases, collect(runs_dir, sweep_file=SCAN_SWEEP)),
+        *frequency_section(cases, scan),
+        *gamma_section(cases, scan, collect(runs_dir, sweep_file=GAMMA_SWEEP)),
         *fix_sections(cases, out_dir),
         "## Per case",
         "",
@@ -964,7 +1045,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"--workers must be at least 1, got {args.workers}.", file=sys.stderr)
         return 2
     if not args.report_only:
-        report_tools.run_sweeps([SWEEP, SCAN_SWEEP], args.workers)
+        report_tools.run_sweeps([SWEEP, SCAN_SWEEP, GAMMA_SWEEP], args.workers)
     command = report_tools.shown_command("scripts/reproduce_scene_b.py", args)
     path = build_report(args.runs_dir.resolve(), args.out.resolve(), command)
     print(f"wrote {_rel(path)}")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from synthetic import Scenario, make_dataset
+from synthetic import Scenario, make_dataset, sine_event
 
 from liqsim.analysis import analyze_dataset, interior
 
@@ -55,6 +55,10 @@ def test_report_and_summary_carry_the_analysis_of_the_file(tmp_path):
     assert factors[0] == pytest.approx(ratio, rel=1e-9)
     assert factors[3] == pytest.approx(factors[0], rel=1e-12)
     assert case.budget.before + case.budget.during + case.budget.after == pytest.approx(1.0)
+    # the settling line speaks of the liquefied cases only (here s3)
+    assert case.summary["liquefied"]
+    settle = f"velocity / u_szC {case.get('settling_ratio'):.2f} in the 1 liquefied case(s)."
+    assert settle in text
     s4 = next(line for line in per_case if line.startswith("| s4 |"))
     assert "running" in s4 or "unreadable" in s4
     rows = _rows(tmp_path / "out" / "scene_b_summary.csv")
@@ -83,7 +87,7 @@ def test_the_command_runs_the_sweep_with_resume_then_reports(tmp_path, monkeypat
     assert repro.main(["--workers", "2", "--out", str(tmp_path)]) == 0
     assert calls == [
         ["-m", "liqsim", "sweep", sweep, "--resume", "--workers", "2"]
-        for sweep in (repro.SWEEP, repro.SCAN_SWEEP)
+        for sweep in (repro.SWEEP, repro.SCAN_SWEEP, repro.GAMMA_SWEEP)
     ]
     assert built[0][2] == "python scripts/reproduce_scene_b.py --workers 2"
     calls.clear()
@@ -327,7 +331,7 @@ def test_the_frequency_section_dates_the_pore_pressure_of_sweep_and_scan_cases(t
     assert set(rows) == {"s16", "f4.49"}
     found = {
         c.id: c
-        for sweep in (repro.SWEEP, repro.SCAN_SWEEP)
+        for sweep in (repro.SWEEP, repro.SCAN_SWEEP, repro.GAMMA_SWEEP)
         for c in repro.collect(tmp_path / "runs", sweep_file=sweep)
         if c.id in starts
     }
@@ -336,3 +340,51 @@ def test_the_frequency_section_dates_the_pore_pressure_of_sweep_and_scan_cases(t
         assert start - 0.2 <= when <= start + 0.3  # the front's start, within the smoothing
         assert f"| {when:.2f} |" in rows[case]
     assert "in 2 of 2 runs" in section
+
+
+def test_the_gamma_bracket_is_the_run_below_the_lowest_that_gave_way():
+    runs = [repro.Case(cid, Path(f"{cid}.nc"), 1e-4, 6.59) for cid in ("a", "b", "c", "d")]
+    when = {"a": None, "b": None, "c": 0.8, "d": 0.4}
+    assert repro.gamma_bracket(runs, when) == (runs[1], runs[2], True)
+    when["d"] = None  # gave way at c, not above it
+    assert repro.gamma_bracket(runs, when) == (runs[1], runs[2], False)
+    assert repro.gamma_bracket(runs, dict.fromkeys(when)) == (runs[3], None, True)
+    assert repro.gamma_bracket(runs, {"a": 1.0, "b": 1.0, "c": 1.0, "d": 1.0}) == (
+        None,
+        runs[0],
+        True,
+    )
+
+
+def test_the_gamma_section_brackets_the_threshold_at_one_frequency(tmp_path):
+    # at 6.59 Hz: s10 (sweep) rigid, g0875 (this scan) and f6.59 (the Γ = 0.10 scan) with
+    # fronts from t_i; Γ from each file's shaking, so the rows sort by it
+    made = {
+        "s10": ("scene_b", 4.31e-4, True),
+        "g0875": ("scene_b_f659", 5.007e-4, False),
+        "f6.59": ("scene_b_g010", 5.72e-4, False),
+    }
+    for case, (folder, amplitude, rigid) in made.items():
+        (tmp_path / "runs" / folder).mkdir(parents=True)
+        event = sine_event(3.0, amplitude=amplitude, frequency=6.59)
+        ds = make_dataset(Scenario(t_i=0.6, schedule=(event,), rigid=rigid))
+        ds.attrs["source_revision"] = "0123abc"
+        ds.to_netcdf(tmp_path / "runs" / folder / f"{case}.nc")
+    text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
+    section = text.split("## Γ across the threshold at 6.59 Hz")[1].split("\n## ")[0]
+    order = [line.split("|")[1].strip() for line in section.splitlines() if line.startswith("| ")]
+    assert order[2:] == ["s10", "g0875", "f6.59"]  # after the header and its rule
+    assert "| not in " in next(line for line in section.splitlines() if "| s10 |" in line)
+    gamma = {c: a * (2 * np.pi * 6.59) ** 2 / 9.81 for c, (_, a, _) in made.items()}
+    assert (
+        f"gives way from Γ = {gamma['g0875']:.4f} (g0875) and holds at Γ = "
+        f"{gamma['s10']:.4f} (s10)" in section
+    )
+    assert f"{gamma['g0875'] / gamma['s10'] - 1:.0%} apart" in section
+    assert f"lies {1 - gamma['s10'] / gamma['g0875']:.0%} below" in section
+    # the agreement line names the papers' case, its verdict and where the bracket is
+    line = next(x for x in text.splitlines() if x.startswith("- **A case the papers liquefy**"))
+    assert "here s10 is `not`" in line and ": differs (where this layer's threshold" in line
+    # the synthetic fronts rise from t_i with flat first cycles: the cycle rule reads "no"
+    # for runs that give way, and the section says so by name
+    assert "rule misreads g0875 (no, yet gives way), f6.59 (no, yet gives way)." in section
