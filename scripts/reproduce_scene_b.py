@@ -56,6 +56,7 @@ SCAN_FROM_SWEEP = ("s7", "s16")
 # Γ between s10 (0.075) and the scan's f6.59 (0.10) at one frequency (gamma_section)
 GAMMA_SWEEP = "configs/sweep_scene_b_f659.yaml"
 GAMMA_FREQUENCY = 6.59
+LATE_WINDOW = 1.0  # s: the end of a run, where a layer that held is back at rest
 SCAN_LEVEL = 0.5  # P'/σ0 at mid-depth that dates the layer giving way
 NOT_RUN = "not run"
 MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
@@ -339,11 +340,25 @@ def first_time_at(case: Case, level: float = SCAN_LEVEL) -> float | None:
 
 SCAN_HEADER = ["case", "f", "A", "Γ", "run", "softening", "top / wall", "P'/σ0", "gives way",
                f"P'/σ0 ≥ {SCAN_LEVEL}", "max P'/σ0", "settlement"]  # fmt: skip
+OUTCOME_HEADER = ["class", f"P'/σ0, last {LATE_WINDOW:g} s"]
 
 
-def scan_rows(runs: list[Case]) -> tuple[list[list[str]], dict[str, float | None]]:
-    """One row per run for the scan tables (SCAN_HEADER), and the time each run's
-    mid-depth P'/σ0 first reaches SCAN_LEVEL (None: not in the run)."""
+def late_pressure(case: Case, window: float = LATE_WINDOW) -> float | None:
+    """Mean mid-depth P'/σ0 over the last `window` seconds of the run (is it back at rest?)."""
+    record = case.analysis.record
+    if not record.pressure_available:
+        return None
+    ratio = pressure_ratio(record, AnalysisOptions())[:, midlayer_index(record)]
+    late = ratio[record.time >= record.time[-1] - window]
+    return float(np.nanmean(late)) if np.isfinite(late).any() else None
+
+
+def scan_rows(
+    runs: list[Case], gamma_spec: str = ".3f", outcome: bool = False
+) -> tuple[list[list[str]], dict[str, float | None]]:
+    """One row per run for the scan tables (SCAN_HEADER; with `outcome`, OUTCOME_HEADER's
+    columns after it), and the time each run's mid-depth P'/σ0 first reaches SCAN_LEVEL
+    (None: not in the run)."""
     when_of = {c.id: first_time_at(c) for c in runs}
     rows = []
     for c in runs:
@@ -351,18 +366,25 @@ def scan_rows(runs: list[Case]) -> tuple[list[list[str]], dict[str, float | None
         when = when_of[c.id]
         settled = float(c.analysis.record.settlement[-1]) * 1e3
         rows.append([
-            c.id, f"{c.frequency:g}", f"{c.amplitude * 1e3:.3g}", fmt(c.get("gamma"), ".3f"),
+            c.id, f"{c.frequency:g}", f"{c.amplitude * 1e3:.3g}", fmt(c.get("gamma"), gamma_spec),
             f"{span:.0f}", fmt(c.softening, "g"),
             series(c.cycles.amplification, ".2f"), series(c.cycles.pressure_ratio, ".2f"),
             yielding(c.cycles) or "no",
             f"{when:.2f}" if when is not None else f"not in {span:.0f} s",
             fmt(c.get("max_pressure_ratio"), ".2f"), f"{settled:.2f}",
         ])  # fmt: skip
+        if outcome:
+            rows[-1] += [str(c.summary.get("classification")), fmt(late_pressure(c), ".3f")]
     return rows, when_of
 
 
 def _scan_runs(*groups: list[Case]) -> list[Case]:
-    return [c for group in groups for c in group if c.ok and c.cycles is not None]
+    return [
+        c
+        for group in groups
+        for c in group
+        if c.ok and c.analysis is not None and c.cycles is not None
+    ]
 
 
 def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
@@ -401,17 +423,42 @@ def frequency_section(cases: list[Case], scan: list[Case]) -> list[str]:
     ]
 
 
-def gamma_bracket(
-    runs: list[Case], when_of: dict[str, float | None]
-) -> tuple[Case | None, Case | None, bool]:
-    """Of runs sorted by Γ: the run just below the lowest Γ whose layer gave way (its
-    P'/σ0 reached SCAN_LEVEL; the highest run when none did), that lowest run, and whether
-    every run above it gave way too (the outcome is monotone in Γ)."""
-    gave = [when_of[c.id] is not None for c in runs]
-    if True not in gave:
-        return runs[-1], None, True
-    first = gave.index(True)
-    return (runs[first - 1] if first else None), runs[first], all(gave[first:])
+def gamma_verdict(runs: list[Case], gave: dict[str, bool], paper_id: str | None) -> str:
+    """What runs at one frequency, sorted by Γ, say about the threshold: the highest Γ that
+    holds below the lowest that gives way, or that no threshold is bracketed (all give way,
+    none does, or the outcome is not monotone in Γ); and where the papers' event `paper_id`
+    lies against the bracket when this layer holds it."""
+    at = f"At {GAMMA_FREQUENCY:g} Hz"
+    held = [c for c in runs if not gave[c.id]]
+    went = [c for c in runs if gave[c.id]]
+    if not held:
+        return f"{at} every run gives way (Γ ≥ {went[0].get('gamma'):.4f})."
+    if not went:
+        return f"{at} no run gives way (Γ ≤ {held[-1].get('gamma'):.4f})."
+    lo, hi = held[-1], went[0]  # the highest Γ that holds, the lowest that gives way
+    g_lo, g_hi = lo.get("gamma"), hi.get("gamma")
+    if g_lo >= g_hi:
+        mixed = [c for c in runs if g_hi <= c.get("gamma") <= g_lo]
+        return (
+            f"{at} the outcome is not monotone in Γ: "
+            + ", ".join(
+                f"{c.id} (Γ = {c.get('gamma'):.4f}) {'gives way' if gave[c.id] else 'holds'}"
+                for c in mixed
+            )
+            + "; no threshold is bracketed."
+        )
+    text = (
+        f"{at} the layer gives way from Γ = {g_hi:.4f} ({hi.id}) and holds up to Γ = "
+        f"{g_lo:.4f} ({lo.id}): the threshold lies between them, {g_hi / g_lo - 1:.0%} apart."
+    )
+    paper = next((c for c in held if c.id == paper_id), None)
+    if paper is not None:
+        g_p = paper.get("gamma")
+        text += (
+            f" That is {g_lo / g_p - 1:.0%}–{g_hi / g_p - 1:.0%} above the papers' event "
+            f"({paper.id}, Γ = {g_p:.4f}), which this layer holds."
+        )
+    return text
 
 
 def gamma_section(cases: list[Case], *scans: list[Case]) -> list[str]:
@@ -423,35 +470,19 @@ def gamma_section(cases: list[Case], *scans: list[Case]) -> list[str]:
     ]
     if len(rows_of) < 2:
         return []
-    rows_of.sort(key=lambda c: c.get("gamma"))
-    rows, when_of = scan_rows(rows_of)
-    held, gave, monotone = gamma_bracket(rows_of, when_of)
-    if held is not None and gave is not None:
-        g_held, g_gave = held.get("gamma"), gave.get("gamma")
-        verdict = (
-            f"At {GAMMA_FREQUENCY:g} Hz the layer gives way from Γ = {g_gave:.4f} ({gave.id}) "
-            f"and holds at Γ = {g_held:.4f} ({held.id}): the threshold lies between them, "
-            f"{g_gave / g_held - 1:.0%} apart."
-        )
-        if not monotone:
-            verdict += " Not every run above it gave way: the outcome is not monotone in Γ."
-        paper = next((c for c in rows_of if c.id in PAPER_LIQUEFIED), None)
-        if paper is not None and when_of[paper.id] is None:
-            verdict += (
-                f" The papers' event ({paper.id}, Γ = {paper.get('gamma'):.4f}) lies "
-                f"{1 - paper.get('gamma') / g_gave:.0%} below the lowest Γ that gives way here."
-            )
-    elif gave is not None:
-        verdict = f"At {GAMMA_FREQUENCY:g} Hz every run gives way (Γ ≥ {gave.get('gamma'):.4f})."
-    else:
-        verdict = f"At {GAMMA_FREQUENCY:g} Hz no run gives way (Γ ≤ {held.get('gamma'):.4f})."
-    misread = [c for c in rows_of if bool(yielding(c.cycles)) != (when_of[c.id] is not None)]
+    when_of = {c.id: first_time_at(c) for c in rows_of}
+    gave = {cid: when is not None for cid, when in when_of.items()}
+    rows_of.sort(key=lambda c: (c.get("gamma"), gave[c.id]))
+    rows, _ = scan_rows(rows_of, ".4f", outcome=True)
+    paper_id = next((cid for cid in PAPER_LIQUEFIED if cid in gave), None)
+    verdict = gamma_verdict(rows_of, gave, paper_id)
+    misread = [c for c in rows_of if bool(yielding(c.cycles)) != gave[c.id]]
     if misread:
         verdict += (
             f" The first {CYCLES} cycles' rule misreads "
             + ", ".join(
                 f"{c.id} ({yielding(c.cycles) or 'no'}, yet "
-                f"{'gives way' if when_of[c.id] is not None else 'holds'})"
+                f"{'gives way' if gave[c.id] else 'holds'})"
                 for c in misread
             )
             + "."
@@ -459,12 +490,14 @@ def gamma_section(cases: list[Case], *scans: list[Case]) -> list[str]:
     return [
         f"## Γ across the threshold at {GAMMA_FREQUENCY:g} Hz",
         "",
-        f"Scene C's low-Sp event shakes this layer at {GAMMA_FREQUENCY:g} Hz and Γ = 0.075 "
-        "(s10), and the papers liquefy it (docs/physics.md §5 C). The runs at that frequency "
-        f"from the sweep, `{SCAN_SWEEP}` and `{GAMMA_SWEEP}` (A = Γ g/(2πf)², each run until "
-        "its outcome shows), as in the table above:",
+        f"Scene C's low-Sp event shakes this layer at {GAMMA_FREQUENCY:g} Hz as s10 does, and "
+        "the papers liquefy it (docs/physics.md §5 C). The runs at that frequency from the "
+        f"sweep, `{SCAN_SWEEP}` and `{GAMMA_SWEEP}` (A = Γ g/(2πf)², each run until its "
+        "outcome shows), as in the table above, with the analysis' classification and the "
+        f"mid-depth P'/σ0 over the run's last {LATE_WINDOW:g} s. A run gives way here when "
+        f"its mid-depth P'/σ0 reaches {SCAN_LEVEL}:",
         "",
-        *table(SCAN_HEADER, rows),
+        *table(SCAN_HEADER + OUTCOME_HEADER, rows),
         "",
         verdict,
         "",
@@ -810,7 +843,9 @@ def fix_sections(cases: list[Case], out_dir: Path) -> list[str]:
     ]
 
 
-def agreement(cases: list[Case]) -> list[str]:
+def agreement(cases: list[Case], gamma_shown: bool = False) -> list[str]:
+    """The report's comparison with the paper and the theory; `gamma_shown`: the report has
+    the section "Γ across the threshold" for the papers' case to point to."""
     done = [c for c in cases if c.ok]
     if not done:
         return ["No case has been run yet."]
@@ -862,7 +897,9 @@ def agreement(cases: list[Case]) -> list[str]:
             + (
                 f" (where this layer's threshold lies at {GAMMA_FREQUENCY:g} Hz: "
                 f'"Γ across the threshold at {GAMMA_FREQUENCY:g} Hz" below).'
-                if verdict == "differs" and math.isclose(c.frequency, GAMMA_FREQUENCY)
+                if verdict == "differs"
+                and gamma_shown
+                and math.isclose(c.frequency, GAMMA_FREQUENCY)
                 else "."
             )
         )
@@ -876,6 +913,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         (out_dir / name).unlink(missing_ok=True)
     cases = collect(runs_dir, read_kept(out_dir / SUMMARY_CSV))
     scan = collect(runs_dir, sweep_file=SCAN_SWEEP)
+    gamma_lines = gamma_section(cases, scan, collect(runs_dir, sweep_file=GAMMA_SWEEP))
     write_summary(cases, out_dir / SUMMARY_CSV)
     has_delta_phi, fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
     has_front = front_figure(cases, out_dir / FIGURES[1])
@@ -931,7 +969,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         "## Against the paper and the theory",
         "",
-        *agreement(cases),
+        *agreement(cases, bool(gamma_lines)),
         "",
     ]
     if fit_sp is not None:
@@ -996,7 +1034,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         *threshold_section(cases),
         *frequency_section(cases, scan),
-        *gamma_section(cases, scan, collect(runs_dir, sweep_file=GAMMA_SWEEP)),
+        *gamma_lines,
         *fix_sections(cases, out_dir),
         "## Per case",
         "",

@@ -331,7 +331,7 @@ def test_the_frequency_section_dates_the_pore_pressure_of_sweep_and_scan_cases(t
     assert set(rows) == {"s16", "f4.49"}
     found = {
         c.id: c
-        for sweep in (repro.SWEEP, repro.SCAN_SWEEP, repro.GAMMA_SWEEP)
+        for sweep in (repro.SWEEP, repro.SCAN_SWEEP)
         for c in repro.collect(tmp_path / "runs", sweep_file=sweep)
         if c.id in starts
     }
@@ -342,18 +342,36 @@ def test_the_frequency_section_dates_the_pore_pressure_of_sweep_and_scan_cases(t
     assert "in 2 of 2 runs" in section
 
 
-def test_the_gamma_bracket_is_the_run_below_the_lowest_that_gave_way():
-    runs = [repro.Case(cid, Path(f"{cid}.nc"), 1e-4, 6.59) for cid in ("a", "b", "c", "d")]
-    when = {"a": None, "b": None, "c": 0.8, "d": 0.4}
-    assert repro.gamma_bracket(runs, when) == (runs[1], runs[2], True)
-    when["d"] = None  # gave way at c, not above it
-    assert repro.gamma_bracket(runs, when) == (runs[1], runs[2], False)
-    assert repro.gamma_bracket(runs, dict.fromkeys(when)) == (runs[3], None, True)
-    assert repro.gamma_bracket(runs, {"a": 1.0, "b": 1.0, "c": 1.0, "d": 1.0}) == (
-        None,
-        runs[0],
-        True,
+def _at(cid, gamma):
+    """A run case at GAMMA_FREQUENCY whose analysis measured Γ = gamma."""
+    return repro.Case(cid, Path(f"{cid}.nc"), 1e-4, 6.59, status="ok", summary={"gamma": gamma})
+
+
+def test_the_gamma_verdict_brackets_only_a_monotone_outcome():
+    runs = [_at("s10", 0.075), _at("b", 0.08), _at("c", 0.09), _at("d", 0.10)]
+    gave = {"s10": False, "b": False, "c": True, "d": True}
+    text = repro.gamma_verdict(runs, gave, "s10")
+    assert "gives way from Γ = 0.0900 (c) and holds up to Γ = 0.0800 (b)" in text
+    assert "12% apart" in text  # 0.09 / 0.08 - 1
+    assert "That is 7%–20% above the papers' event (s10, Γ = 0.0750)" in text
+    assert "papers' event" not in repro.gamma_verdict(runs, gave, None)
+    # the papers' case gave way: nothing to place against the bracket
+    gave_p = {**gave, "s10": True, "b": True}
+    assert (
+        repro.gamma_verdict(runs, gave_p, "s10") == "At 6.59 Hz every run gives way (Γ ≥ 0.0750)."
     )
+    none = dict.fromkeys(gave, False)
+    assert repro.gamma_verdict(runs, none, "s10") == "At 6.59 Hz no run gives way (Γ ≤ 0.1000)."
+    # the lowest run gives way and one above it holds: no bracket, and no "every run"
+    mixed = {"s10": True, "b": False, "c": True, "d": True}
+    text = repro.gamma_verdict(runs, mixed, "s10")
+    assert "not monotone in Γ" in text and "every run" not in text and "between" not in text
+    assert "s10 (Γ = 0.0750) gives way, b (Γ = 0.0800) holds" in text
+    assert "papers' event" not in text
+    # two runs at one Γ with different outcomes
+    tie = [_at("p", 0.0875), _at("q", 0.0875)]
+    text = repro.gamma_verdict(tie, {"p": False, "q": True}, None)
+    assert "not monotone in Γ: p (Γ = 0.0875) holds, q (Γ = 0.0875) gives way" in text
 
 
 def test_the_gamma_section_brackets_the_threshold_at_one_frequency(tmp_path):
@@ -363,9 +381,10 @@ def test_the_gamma_section_brackets_the_threshold_at_one_frequency(tmp_path):
         "s10": ("scene_b", 4.31e-4, True),
         "g0875": ("scene_b_f659", 5.007e-4, False),
         "f6.59": ("scene_b_g010", 5.72e-4, False),
+        "s15": ("scene_b", 8.62e-4, False),
     }
     for case, (folder, amplitude, rigid) in made.items():
-        (tmp_path / "runs" / folder).mkdir(parents=True)
+        (tmp_path / "runs" / folder).mkdir(parents=True, exist_ok=True)
         event = sine_event(3.0, amplitude=amplitude, frequency=6.59)
         ds = make_dataset(Scenario(t_i=0.6, schedule=(event,), rigid=rigid))
         ds.attrs["source_revision"] = "0123abc"
@@ -373,18 +392,43 @@ def test_the_gamma_section_brackets_the_threshold_at_one_frequency(tmp_path):
     text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
     section = text.split("## Γ across the threshold at 6.59 Hz")[1].split("\n## ")[0]
     order = [line.split("|")[1].strip() for line in section.splitlines() if line.startswith("| ")]
-    assert order[2:] == ["s10", "g0875", "f6.59"]  # after the header and its rule
+    assert order[2:] == ["s10", "g0875", "f6.59", "s15"]  # after the header and its rule
     assert "| not in " in next(line for line in section.splitlines() if "| s10 |" in line)
     gamma = {c: a * (2 * np.pi * 6.59) ** 2 / 9.81 for c, (_, a, _) in made.items()}
     assert (
-        f"gives way from Γ = {gamma['g0875']:.4f} (g0875) and holds at Γ = "
+        f"gives way from Γ = {gamma['g0875']:.4f} (g0875) and holds up to Γ = "
         f"{gamma['s10']:.4f} (s10)" in section
     )
     assert f"{gamma['g0875'] / gamma['s10'] - 1:.0%} apart" in section
-    assert f"lies {1 - gamma['s10'] / gamma['g0875']:.0%} below" in section
+    above = gamma["g0875"] / gamma["s10"] - 1
+    assert (
+        f"That is 0%–{above:.0%} above the papers' event (s10, Γ = {gamma['s10']:.4f})" in section
+    )
+    # the outcome columns: the analysis' classification and the late mid-depth P'/σ0
+    s10_row = next(line for line in section.splitlines() if "| s10 |" in line)
+    assert s10_row.split("|")[-3].strip() == "not"
+    assert abs(float(s10_row.split("|")[-2])) < 0.01  # rigid: no pore pressure
     # the agreement line names the papers' case, its verdict and where the bracket is
     line = next(x for x in text.splitlines() if x.startswith("- **A case the papers liquefy**"))
     assert "here s10 is `not`" in line and ": differs (where this layer's threshold" in line
     # the synthetic fronts rise from t_i with flat first cycles: the cycle rule reads "no"
     # for runs that give way, and the section says so by name
-    assert "rule misreads g0875 (no, yet gives way), f6.59 (no, yet gives way)." in section
+    assert "rule misreads g0875 (no, yet gives way), f6.59 (no, yet gives way), s15" in section
+    # the settling line counts the liquefied sweep case (s15), not the rigid s10 beside it
+    s15 = next(c for c in repro.collect(tmp_path / "runs") if c.id == "s15")
+    settle = f"velocity / u_szC {s15.get('settling_ratio'):.2f} in the 1 liquefied case(s)."
+    assert s15.summary["liquefied"] and settle in text
+
+
+def test_the_papers_case_points_to_the_gamma_section_only_when_the_report_has_it():
+    s10 = repro.Case(
+        "s10", Path("s10.nc"), 4.31e-4, 6.59, status="ok",
+        summary={"classification": "not", "liquefied": False, "gamma": 0.0753},
+    )  # fmt: skip
+
+    def line(shown):
+        lines = repro.agreement([s10], gamma_shown=shown)
+        return next(x for x in lines if x.startswith("- **A case the papers liquefy**"))
+
+    assert line(False).endswith(": differs.")
+    assert line(True).endswith('"Γ across the threshold at 6.59 Hz" below).')
