@@ -57,6 +57,8 @@ SCAN_FROM_SWEEP = ("s7", "s16")
 GAMMA_SWEEP = "configs/sweep_scene_b_f659.yaml"
 GAMMA_FREQUENCY = 6.59
 LATE_WINDOW = 1.0  # s: the end of a run, where a layer that held is back at rest
+# runs repeating a `fast` run's shaking at stiffer contacts (stiffness_section)
+STIFF_SWEEP = "configs/sweep_scene_b_stiff.yaml"
 SCAN_LEVEL = 0.5  # P'/σ0 at mid-depth that dates the layer giving way
 NOT_RUN = "not run"
 MAP_CASE = "s3"  # the base spec's case (A = 0.0431 cm, f = 9.32 Hz): its settling map
@@ -504,6 +506,88 @@ def gamma_section(cases: list[Case], *scans: list[Case]) -> list[str]:
     ]
 
 
+def stiff_pairs(fast_runs: list[Case], stiff: list[Case]) -> list[tuple[Case, Case]]:
+    """Each stiffer run with the `fast` run of the same shaking (amplitude and frequency)."""
+    pairs = []
+    for c in _scan_runs(stiff):
+        twin = next(
+            (
+                f
+                for f in fast_runs
+                if math.isclose(f.amplitude, c.amplitude, rel_tol=1e-6)
+                and math.isclose(f.frequency, c.frequency, rel_tol=1e-6)
+            ),
+            None,
+        )
+        if twin is not None:
+            pairs.append((twin, c))
+    return pairs
+
+
+def _settled_at(case: Case, t: float) -> float:
+    """Settlement (mm) at the sample nearest t (or the run's last)."""
+    record = case.analysis.record
+    i = min(int(np.searchsorted(record.time, t)), len(record.time) - 1)
+    return float(record.settlement[i]) * 1e3
+
+
+def stiffness_section(pairs: list[tuple[Case, Case]]) -> list[str]:
+    """Each stiffer rerun beside its `fast` twin: does the outcome survive the softening?"""
+    if not pairs:
+        return []
+    rows, changed = [], []
+    for fast, stiff in pairs:
+        t_f, t_s = first_time_at(fast), first_time_at(stiff)
+        end = float(stiff.analysis.record.time[-1])
+        rows.append([
+            stiff.id, fast.id, fmt(stiff.get("gamma"), ".4f"), f"{stiff.frequency:g}",
+            f"{fmt(fast.softening, 'g')} → {fmt(stiff.softening, 'g')}",
+            f"{t_f:.2f}" if t_f is not None else "–", f"{t_s:.2f}" if t_s is not None else "–",
+            f"{fast.summary.get('classification')} / {stiff.summary.get('classification')}",
+            f"{_settled_at(fast, end):.2f} / {_settled_at(stiff, end):.2f}", f"{end:.0f}",
+        ])  # fmt: skip
+        if (t_f is None) != (t_s is None):
+            changed.append(
+                f"{fast.id} {'holds' if t_f is None else 'gives way'} at softening "
+                f"{fmt(fast.softening, 'g')} and {stiff.id} "
+                f"{'holds' if t_s is None else 'gives way'} at {fmt(stiff.softening, 'g')}"
+            )
+    verdict = (
+        f"The outcome depends on the stiffness: {'; '.join(changed)}. Near the threshold "
+        "`fast`'s outcome is not the papers'-stiffness one (docs/fidelity.md)."
+        if changed
+        else "Every pair has the same outcome at both stiffnesses."
+    )
+    return [
+        "## Near the threshold, stiffer",
+        "",
+        f"`{STIFF_SWEEP}` repeats the shaking of `fast` runs near the threshold at stiffer "
+        "contacts, on the same packing. Each run beside its `fast` twin: the first time the "
+        f"smoothed mid-depth P'/σ0 reaches {SCAN_LEVEL} (– : not in the run), the analysis' "
+        "classification and the settlement (mm), both at the stiffer run's end (s; the "
+        "twin's classification is over its own, possibly longer, run):",
+        "",
+        *table(
+            [
+                "run",
+                "fast twin",
+                "Γ",
+                "f",
+                "softening",
+                f"P'/σ0 ≥ {SCAN_LEVEL}, fast",
+                f"P'/σ0 ≥ {SCAN_LEVEL}, stiffer",
+                "class fast / stiffer",
+                "settlement fast / stiffer",
+                "at (s)",
+            ],
+            rows,
+        ),  # fmt: skip
+        "",
+        verdict,
+        "",
+    ]
+
+
 def _other_softening(made: Any, want: float) -> bool:
     """Whether `made` is a known softening other than `want` (unknown counts as the same:
     a file without a stored spec cannot be told stale)."""
@@ -843,9 +927,12 @@ def fix_sections(cases: list[Case], out_dir: Path) -> list[str]:
     ]
 
 
-def agreement(cases: list[Case], gamma_shown: bool = False) -> list[str]:
+def agreement(
+    cases: list[Case], gamma_shown: bool = False, pairs: list[tuple[Case, Case]] = ()
+) -> list[str]:
     """The report's comparison with the paper and the theory; `gamma_shown`: the report has
-    the section "Γ across the threshold" for the papers' case to point to."""
+    the section "Γ across the threshold" for the papers' case to point to; `pairs`: stiffer
+    reruns with their `fast` twins (stiff_pairs), which the papers' case line reports."""
     done = [c for c in cases if c.ok]
     if not done:
         return ["No case has been run yet."]
@@ -902,6 +989,15 @@ def agreement(cases: list[Case], gamma_shown: bool = False) -> list[str]:
                 and math.isclose(c.frequency, GAMMA_FREQUENCY)
                 else "."
             )
+            + "".join(
+                f" At softening {fmt(stiff.softening, 'g')} ({stiff.id}, "
+                f"{float(stiff.analysis.record.time[-1]):.0f} s) the same shaking is "
+                f"`{stiff.summary.get('classification')}`: "
+                f"{'agrees' if stiff.summary.get('liquefied') else 'differs'} at that "
+                "stiffness."
+                for twin, stiff in pairs
+                if twin.id == cid
+            )
         )
     return lines
 
@@ -913,7 +1009,11 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         (out_dir / name).unlink(missing_ok=True)
     cases = collect(runs_dir, read_kept(out_dir / SUMMARY_CSV))
     scan = collect(runs_dir, sweep_file=SCAN_SWEEP)
-    gamma_lines = gamma_section(cases, scan, collect(runs_dir, sweep_file=GAMMA_SWEEP))
+    gamma_scan = collect(runs_dir, sweep_file=GAMMA_SWEEP)
+    gamma_lines = gamma_section(cases, scan, gamma_scan)
+    pairs = stiff_pairs(
+        _scan_runs(cases, scan, gamma_scan), collect(runs_dir, sweep_file=STIFF_SWEEP)
+    )
     write_summary(cases, out_dir / SUMMARY_CSV)
     has_delta_phi, fit_sp, fit_e = delta_phi_figure(cases, out_dir / FIGURES[0])
     has_front = front_figure(cases, out_dir / FIGURES[1])
@@ -932,8 +1032,10 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         f"Generated by `{command}` on {when} with liqsim {__version__}, from the result files "
         f"under `{_rel(runs_dir / 'scene_b')}/` (`{SWEEP}`), "
-        f"`{_rel(runs_dir / 'scene_b_g010')}/` (`{SCAN_SWEEP}`) and "
-        f"`{_rel(runs_dir / 'scene_b_f659')}/` (`{GAMMA_SWEEP}`). Do not edit by hand: every "
+        f"`{_rel(runs_dir / 'scene_b_g010')}/` (`{SCAN_SWEEP}`), "
+        f"`{_rel(runs_dir / 'scene_b_f659')}/` (`{GAMMA_SWEEP}`) and "
+        f"`{_rel(runs_dir / 'scene_b_f659_stiff')}/` (`{STIFF_SWEEP}`). Do not edit by hand: "
+        "every "
         "number is computed from those files by `scripts/reproduce_scene_b.py`; the same "
         "numbers per case are in `scene_b_summary.csv` beside this file.",
         "",
@@ -969,7 +1071,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         "",
         "## Against the paper and the theory",
         "",
-        *agreement(cases, bool(gamma_lines)),
+        *agreement(cases, bool(gamma_lines), pairs),
         "",
     ]
     if fit_sp is not None:
@@ -1035,6 +1137,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         *threshold_section(cases),
         *frequency_section(cases, scan),
         *gamma_lines,
+        *stiffness_section(pairs),
         *fix_sections(cases, out_dir),
         "## Per case",
         "",
@@ -1083,7 +1186,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"--workers must be at least 1, got {args.workers}.", file=sys.stderr)
         return 2
     if not args.report_only:
-        report_tools.run_sweeps([SWEEP, SCAN_SWEEP, GAMMA_SWEEP], args.workers)
+        report_tools.run_sweeps([SWEEP, SCAN_SWEEP, GAMMA_SWEEP, STIFF_SWEEP], args.workers)
     command = report_tools.shown_command("scripts/reproduce_scene_b.py", args)
     path = build_report(args.runs_dir.resolve(), args.out.resolve(), command)
     print(f"wrote {_rel(path)}")

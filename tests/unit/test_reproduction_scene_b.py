@@ -87,7 +87,7 @@ def test_the_command_runs_the_sweep_with_resume_then_reports(tmp_path, monkeypat
     assert repro.main(["--workers", "2", "--out", str(tmp_path)]) == 0
     assert calls == [
         ["-m", "liqsim", "sweep", sweep, "--resume", "--workers", "2"]
-        for sweep in (repro.SWEEP, repro.SCAN_SWEEP, repro.GAMMA_SWEEP)
+        for sweep in (repro.SWEEP, repro.SCAN_SWEEP, repro.GAMMA_SWEEP, repro.STIFF_SWEEP)
     ]
     assert built[0][2] == "python scripts/reproduce_scene_b.py --workers 2"
     calls.clear()
@@ -374,6 +374,15 @@ def test_the_gamma_verdict_brackets_only_a_monotone_outcome():
     assert "not monotone in Γ: p (Γ = 0.0875) holds, q (Γ = 0.0875) gives way" in text
 
 
+def _write_at_659(folder: Path, case: str, amplitude: float, rigid: bool) -> None:
+    """A 3 s run at 6.59 Hz: rigid, or a dpp front rising from t_i = 0.6 s."""
+    folder.mkdir(parents=True, exist_ok=True)
+    event = sine_event(3.0, amplitude=amplitude, frequency=6.59)
+    ds = make_dataset(Scenario(t_i=0.6, schedule=(event,), rigid=rigid))
+    ds.attrs["source_revision"] = "0123abc"
+    ds.to_netcdf(folder / f"{case}.nc")
+
+
 def test_the_gamma_section_brackets_the_threshold_at_one_frequency(tmp_path):
     # at 6.59 Hz: s10 (sweep) rigid, g0875 (this scan) and f6.59 (the Γ = 0.10 scan) with
     # fronts from t_i; Γ from each file's shaking, so the rows sort by it
@@ -384,11 +393,7 @@ def test_the_gamma_section_brackets_the_threshold_at_one_frequency(tmp_path):
         "s15": ("scene_b", 8.62e-4, False),
     }
     for case, (folder, amplitude, rigid) in made.items():
-        (tmp_path / "runs" / folder).mkdir(parents=True, exist_ok=True)
-        event = sine_event(3.0, amplitude=amplitude, frequency=6.59)
-        ds = make_dataset(Scenario(t_i=0.6, schedule=(event,), rigid=rigid))
-        ds.attrs["source_revision"] = "0123abc"
-        ds.to_netcdf(tmp_path / "runs" / folder / f"{case}.nc")
+        _write_at_659(tmp_path / "runs" / folder, case, amplitude, rigid)
     text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
     section = text.split("## Γ across the threshold at 6.59 Hz")[1].split("\n## ")[0]
     order = [line.split("|")[1].strip() for line in section.splitlines() if line.startswith("| ")]
@@ -432,3 +437,26 @@ def test_the_papers_case_points_to_the_gamma_section_only_when_the_report_has_it
 
     assert line(False).endswith(": differs.")
     assert line(True).endswith('"Γ across the threshold at 6.59 Hz" below).')
+
+
+def test_a_stiffer_rerun_is_paired_with_its_fast_twin_and_reported(tmp_path):
+    # s10 (the sweep, rigid) and its shaking rerun stiffer (a front from t_i): one pair
+    # whose outcome differs; g0875_s02 has no twin present, so no row
+    for folder, case, rigid in (
+        ("scene_b", "s10", True),
+        ("scene_b_f659_stiff", "s10_s02", False),
+        ("scene_b_f659_stiff", "g0875_s02", False),
+    ):
+        amplitude = 5.007e-4 if case.startswith("g") else 4.31e-4
+        _write_at_659(tmp_path / "runs" / folder, case, amplitude, rigid)
+    text = repro.build_report(tmp_path / "runs", tmp_path / "out", "test").read_text()
+    section = text.split("## Near the threshold, stiffer")[1].split("\n## ")[0]
+    rows = [line for line in section.splitlines() if line.startswith("| ")][2:]
+    assert len(rows) == 1 and rows[0].startswith("| s10_s02 | s10 |")
+    cells = [x.strip() for x in rows[0].split("|")[1:-1]]
+    assert cells[5] == "–" and float(cells[6]) < 1.0  # the twin never, the rerun soon
+    assert cells[7] == "not / liquefied"
+    assert "The outcome depends on the stiffness: s10 holds at softening" in section
+    assert "and s10_s02 gives way at" in section
+    line = next(x for x in text.splitlines() if x.startswith("- **A case the papers liquefy**"))
+    assert "(s10_s02, 4 s) the same shaking is `liquefied`: agrees at that stiffness." in line

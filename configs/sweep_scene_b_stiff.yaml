@@ -1,0 +1,14 @@
+# Scene B's layer near its threshold at stiffer contacts than `fidelity: fast` resolves to:
+# does a case's outcome survive the softening? Each case repeats the shaking of a `fast` run
+# of the sweep or of the threshold scans (same packing) at a higher contact.softening (an
+# explicit knob overrides the preset's). Read by scripts/reproduce_scene_b.py ("Near the
+# threshold, stiffer"), which pairs each run with the `fast` run of the same shaking; see
+# docs/fidelity.md. Cost on one thread here, beside two other runs: 27.9 min (g0875_s02,
+# 3 s), 29.3 min (s10_s02, 3 s).
+#   liqsim sweep configs/sweep_scene_b_stiff.yaml --resume --workers 2
+base: scene_b.yaml
+out_dir: ../runs/scene_b_f659_stiff
+cases:
+  g0875_s02: {fidelity: fast, contact.softening: 0.2, shaking.0.amplitude: 5.007e-4, shaking.0.frequency: 6.59, shaking.0.duration: 3.0}  # the Gamma 0.0875 scan case, 4x stiffer
+  s10_s02: {fidelity: fast, contact.softening: 0.2, shaking.0.amplitude: 4.31e-4, shaking.0.frequency: 6.59, shaking.0.duration: 3.0}  # s10's shaking, 4x stiffer
+  s10_s05: {fidelity: fast, contact.softening: 0.5, shaking.0.amplitude: 4.31e-4, shaking.0.frequency: 6.59, shaking.0.duration: 2.0}  # s10's shaking, 10x stiffer
