@@ -17,9 +17,12 @@
 # machine (~4e7 in all, against 2.2-2.6e7 for one two-thread worker; docs/performance.md,
 # seventeenth sitting): measured 32-57 min a 1e-2 case (s7, s18), 55-74 min at 0.017 (s8,
 # s9, s17), 105 min at 0.024 (s20), 98-118 min at 0.034 (s1, s16, s19) and 90-101 min at
-# 0.05 (s15, s10) on a one-thread worker that shared the machine with other runs; steps grow
-# as sqrt(s), so ~3 h at 0.2, and ~21 worker-hours (~11 h on two workers) for the 9 cases
-# left after the 2026-12-25 08:10 sitting.
+# 0.05 (s15, s10) and 2.19 h at 0.067 (s2, beside a third run) on a one-thread worker that
+# shared the machine with other runs; steps grow as sqrt(s), so ~3 h at 0.2, and ~22
+# worker-hours (~11 h on two workers) for the 7 cases left after the 2026-12-25 sitting.
+# Near the threshold `fast` holds layers that stiffer contacts liquefy (s10's shaking at
+# softening 0.2; docs/fidelity.md): a case at rest here is `fast`'s verdict, checked stiffer
+# by configs/sweep_scene_b_stiff.yaml.
 # The packing (the papers' protocol, phi0 = 0.433) is prepared once (~13 min, cached). Runs
 # made before a2a2928 (no source_revision: before the tangential-spring fix) are stale.
 # Run over as many sittings as it takes (two single-thread workers use 2 cores best):

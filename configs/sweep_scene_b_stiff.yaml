@@ -2,9 +2,9 @@
 # does a case's outcome survive the softening? Each case repeats the shaking of a `fast` run
 # of the sweep or of the threshold scans (same packing) at a higher contact.softening (an
 # explicit knob overrides the preset's). Read by scripts/reproduce_scene_b.py ("Near the
-# threshold, stiffer"), which pairs each run with the `fast` run of the same shaking; see
-# docs/fidelity.md. Cost on one thread here, beside two other runs: 27.9 min (g0875_s02,
-# 3 s), 29.3 min (s10_s02, 3 s).
+# threshold, stiffer"), which pairs each run with the `fast` run of the same shaking; the layer
+# is in docs/physics.md §5 B, the softening in docs/fidelity.md. Cost on one thread here, beside
+# two other runs: 27.9 min (g0875_s02, 3 s), 29.3 min (s10_s02, 3 s).
 #   liqsim sweep configs/sweep_scene_b_stiff.yaml --resume --workers 2
 base: scene_b.yaml
 out_dir: ../runs/scene_b_f659_stiff
