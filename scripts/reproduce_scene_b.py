@@ -927,6 +927,26 @@ def fix_sections(cases: list[Case], out_dir: Path) -> list[str]:
     ]
 
 
+def stiff_verdict(stiff: Case) -> str:
+    """The papers'-case line's sentence on a stiffer rerun of its shaking: liquefied agrees;
+    a run that gives way (mid-depth P'/σ0 ≥ SCAN_LEVEL) without being classified liquefied
+    is said to be so, not to differ."""
+    when = first_time_at(stiff)
+    verdict = (
+        "agrees"
+        if stiff.summary.get("liquefied")
+        else f"it gives way (mid-depth P'/σ0 ≥ {SCAN_LEVEL} at {when:.2f} s) within a run too "
+        "short to be classified liquefied"
+        if when is not None
+        else "differs"
+    )
+    return (
+        f" At softening {fmt(stiff.softening, 'g')} ({stiff.id}, "
+        f"{float(stiff.analysis.record.time[-1]):.0f} s) the same shaking is "
+        f"`{stiff.summary.get('classification')}`: {verdict} at that stiffness."
+    )
+
+
 def agreement(
     cases: list[Case], gamma_shown: bool = False, pairs: list[tuple[Case, Case]] = ()
 ) -> list[str]:
@@ -989,15 +1009,7 @@ def agreement(
                 and math.isclose(c.frequency, GAMMA_FREQUENCY)
                 else "."
             )
-            + "".join(
-                f" At softening {fmt(stiff.softening, 'g')} ({stiff.id}, "
-                f"{float(stiff.analysis.record.time[-1]):.0f} s) the same shaking is "
-                f"`{stiff.summary.get('classification')}`: "
-                f"{'agrees' if stiff.summary.get('liquefied') else 'differs'} at that "
-                "stiffness."
-                for twin, stiff in pairs
-                if twin.id == cid
-            )
+            + "".join(stiff_verdict(stiff) for twin, stiff in pairs if twin.id == cid)
         )
     return lines
 

@@ -460,3 +460,24 @@ def test_a_stiffer_rerun_is_paired_with_its_fast_twin_and_reported(tmp_path):
     assert "and s10_s02 gives way at" in section
     line = next(x for x in text.splitlines() if x.startswith("- **A case the papers liquefy**"))
     assert "(s10_s02, 4 s) the same shaking is `liquefied`: agrees at that stiffness." in line
+
+
+def test_a_stiffer_run_that_gives_way_unclassified_is_not_called_a_difference(monkeypatch):
+    class Rec:
+        time = np.array([0.0, 1.0, 2.0])
+
+    class Analysis:
+        record = Rec()
+
+    def run(classification, liquefied):
+        c = repro.Case("x", Path("x.nc"), 4.31e-4, 6.59, status="ok", softening=0.5)
+        c.summary = {"classification": classification, "liquefied": liquefied}
+        c.analysis = Analysis()
+        return c
+
+    monkeypatch.setattr(repro, "first_time_at", lambda c: 0.52)
+    assert repro.stiff_verdict(run("liquefied", True)).endswith(": agrees at that stiffness.")
+    text = repro.stiff_verdict(run("partial", False))
+    assert "`partial`: it gives way (mid-depth P'/σ0 ≥ 0.5 at 0.52 s) within a run" in text
+    monkeypatch.setattr(repro, "first_time_at", lambda c: None)
+    assert repro.stiff_verdict(run("not", False)).endswith(": differs at that stiffness.")
