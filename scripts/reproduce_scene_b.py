@@ -327,17 +327,22 @@ def threshold_section(cases: list[Case]) -> list[str]:
     return lines
 
 
+def mid_pressure(case: Case) -> np.ndarray | None:
+    """The smoothed P'/σ0 of the mid-depth sub-layer at every sample, or None without an
+    analysis or a pressure field."""
+    record = case.analysis.record if case.analysis is not None else None
+    if record is None or not record.pressure_available:
+        return None
+    return pressure_ratio(record, AnalysisOptions())[:, midlayer_index(record)]
+
+
 def first_time_at(case: Case, level: float = SCAN_LEVEL) -> float | None:
     """The first time the smoothed P'/σ0 at mid-depth reaches `level`, or None."""
-    if case.analysis is None:
+    mid = mid_pressure(case)
+    if mid is None:
         return None
-    record = case.analysis.record
-    if not record.pressure_available:
-        return None
-    ratio = pressure_ratio(record, AnalysisOptions())
-    j = midlayer_index(record)
-    hit = np.flatnonzero(np.nan_to_num(ratio[:, j], nan=-np.inf) >= level)
-    return float(record.time[hit[0]]) if hit.size else None
+    hit = np.flatnonzero(np.nan_to_num(mid, nan=-np.inf) >= level)
+    return float(case.analysis.record.time[hit[0]]) if hit.size else None
 
 
 SCAN_HEADER = ["case", "f", "A", "Γ", "run", "softening", "top / wall", "P'/σ0", "gives way",
@@ -347,11 +352,11 @@ OUTCOME_HEADER = ["class", f"P'/σ0, last {LATE_WINDOW:g} s"]
 
 def late_pressure(case: Case, window: float = LATE_WINDOW) -> float | None:
     """Mean mid-depth P'/σ0 over the last `window` seconds of the run (is it back at rest?)."""
-    record = case.analysis.record
-    if not record.pressure_available:
+    mid = mid_pressure(case)
+    if mid is None:
         return None
-    ratio = pressure_ratio(record, AnalysisOptions())[:, midlayer_index(record)]
-    late = ratio[record.time >= record.time[-1] - window]
+    time = case.analysis.record.time
+    late = mid[time >= time[-1] - window]
     return float(np.nanmean(late)) if np.isfinite(late).any() else None
 
 
@@ -1047,8 +1052,7 @@ def build_report(runs_dir: Path, out_dir: Path, command: str) -> Path:
         f"`{_rel(runs_dir / 'scene_b_g010')}/` (`{SCAN_SWEEP}`), "
         f"`{_rel(runs_dir / 'scene_b_f659')}/` (`{GAMMA_SWEEP}`) and "
         f"`{_rel(runs_dir / 'scene_b_f659_stiff')}/` (`{STIFF_SWEEP}`). Do not edit by hand: "
-        "every "
-        "number is computed from those files by `scripts/reproduce_scene_b.py`; the same "
+        "every number is computed from those files by `scripts/reproduce_scene_b.py`; the same "
         "numbers per case are in `scene_b_summary.csv` beside this file.",
         "",
         f"Results present: {len(done)} of {len(cases)} cases; they cost {wall / 3600:.2f} h "
